@@ -1,0 +1,51 @@
+# envsim: `make test` runs every check; CI (.ci/run) calls exactly this.
+SHELL := /bin/bash
+PYTHON ?= python3
+VENV ?= .venv
+VPY := $(VENV)/bin/python
+CARGO ?= cargo
+
+.PHONY: test rust-check rust-test doc python-test venv wheel bench compare study fmt
+
+test: rust-check rust-test doc python-test
+
+fmt:
+	$(CARGO) fmt --all
+
+rust-check:
+	$(CARGO) fmt --all --check
+	$(CARGO) clippy --workspace --all-targets --locked -- -D warnings
+
+rust-test:
+	$(CARGO) test --workspace --locked
+
+doc:
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps --locked
+
+$(VPY):
+	$(PYTHON) -m venv $(VENV)
+	$(VPY) -m pip install --quiet --upgrade pip
+	$(VPY) -m pip install --quiet "maturin>=1.9.4,<2" numpy scipy pytest pandas mypy
+
+venv: $(VPY)
+
+# Build the real wheel and install it into the venv.
+wheel: $(VPY)
+	rm -rf dist
+	$(VENV)/bin/maturin build --release --locked --out dist --interpreter $(VPY) --quiet
+	$(VPY) -m pip install --quiet --force-reinstall --no-deps dist/*.whl
+
+python-test: wheel
+	$(CARGO) build --release --locked --bin envsim
+	ENVSIM_BIN=$(CURDIR)/target/release/envsim $(VPY) -m pytest -q tests/python
+	cd /tmp && $(CURDIR)/$(VPY) -m mypy.stubtest envsim._envsim
+
+bench:
+	$(CARGO) bench --bench envelope --bench ring --bench spectral
+
+compare: wheel
+	$(CARGO) build --release --locked --bin envsim
+	ENVSIM_BIN=$(CURDIR)/target/release/envsim $(VPY) benches/compare_scipy.py
+
+study:
+	$(CARGO) run --release --locked --bin envsim -- study --out docs/study

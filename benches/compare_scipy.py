@@ -1,0 +1,75 @@
+#!/usr/bin/env python3
+"""envsim against scipy (and pandas), side by side in one process, on the same data.
+
+Usage: python benches/compare_scipy.py [--quick] [--only envelope,ring,spectral,cli]
+
+Each section lives in ``benches/scipy_cmp/<section>.py`` and defines
+``run(report, quick)``; it times envsim and the reference implementation on the
+same inputs with :func:`timeit` (best of several repeats) and calls
+``report.row(...)``. The table printed at the end gives ratios (reference time
+divided by envsim time), which are what the README quotes: absolute times on a
+shared machine are noise, ratios measured in one process are not.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import sys
+import time
+
+SECTIONS = ["envelope", "ring", "spectral", "cli"]
+
+
+def timeit(fn, repeat: int = 3) -> float:
+    """Best wall time of ``repeat`` calls of ``fn`` (seconds)."""
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+class Report:
+    """Collects rows: (section, case, envsim seconds, reference name, reference seconds, target)."""
+
+    def __init__(self) -> None:
+        self.rows: list[tuple[str, str, float, str, float, str]] = []
+
+    def row(self, section: str, case: str, envsim_s: float, ref_name: str, ref_s: float, target: str = "") -> None:
+        self.rows.append((section, case, envsim_s, ref_name, ref_s, target))
+        print(f"  {section:9s} {case:42s} envsim {envsim_s*1e3:10.2f} ms   {ref_name:28s} {ref_s*1e3:10.2f} ms"
+              f"   ratio {ref_s/envsim_s:8.1f}x  {target}", flush=True)
+
+    def table(self) -> str:
+        lines = ["| section | case | reference | ratio (reference / envsim) | target |", "|---|---|---|---|---|"]
+        for section, case, es, rn, rs, target in self.rows:
+            lines.append(f"| {section} | {case} | {rn} | {rs/es:.1f}x | {target} |")
+        return "\n".join(lines)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="smaller sizes, for a smoke run")
+    ap.add_argument("--only", default=",".join(SECTIONS), help="comma-separated sections")
+    args = ap.parse_args()
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    report = Report()
+    for name in args.only.split(","):
+        name = name.strip()
+        try:
+            mod = importlib.import_module(f"scipy_cmp.{name}")
+        except ModuleNotFoundError as e:
+            print(f"section {name}: not available ({e})", file=sys.stderr)
+            continue
+        print(f"[{name}]", flush=True)
+        mod.run(report, args.quick)
+    print()
+    print(report.table())
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

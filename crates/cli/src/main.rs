@@ -1,0 +1,123 @@
+//! `envsim`: the command-line tool. Glue only: CSV in and out, flags, exit codes;
+//! all numerics live in the library crates.
+
+mod filter;
+mod io;
+mod ring;
+mod road;
+mod spectral;
+mod study;
+
+use std::process::ExitCode;
+
+use clap::{CommandFactory, Parser, Subcommand};
+
+/// Tyre terrain-envelope filtering and rigid-ring tyre response.
+#[derive(Debug, Parser)]
+#[command(name = "envsim", version, about, long_about = None, propagate_version = true)]
+#[command(after_long_help = EXAMPLES)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+const EXAMPLES: &str = "\
+Examples:
+  envsim filter examples/data/road.csv --model dec
+  envsim road iso8608 --class D --length 200 --dx 0.005 --seed 1 | envsim filter - --model dec
+  envsim study --out study-out";
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Effective road of a profile through an envelope model (SCP, RWF, DEC).
+    Filter(filter::FilterArgs),
+    /// Drive the rigid-ring tyre model with a road or an effective road.
+    Simulate(ring::SimulateArgs),
+    /// Natural frequencies and damping ratios of the tyre model.
+    Modes(ring::ModesArgs),
+    /// Print a parameter preset as TOML.
+    Params(ring::ParamsArgs),
+    /// Welch power spectral density of a CSV column.
+    Psd(spectral::PsdArgs),
+    /// Generate a road profile: ISO 8608 random road or a discrete obstacle.
+    Road(road::RoadArgs),
+    /// ISO 8608 class of a road profile.
+    Classify(spectral::ClassifyArgs),
+    /// Run the reference study (ISO B/D/F x SCP/RWF/DEC) end to end.
+    Study(study::StudyArgs),
+    /// Print a shell completion script.
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
+}
+
+/// An error in how the tool was called (exit code 2), as opposed to bad data (1).
+#[derive(Debug)]
+pub struct UsageError(pub String);
+
+impl std::fmt::Display for UsageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for UsageError {}
+
+/// Whether an error is a closed output pipe (`envsim ... | head`), which ends quietly.
+fn is_broken_pipe(err: &anyhow::Error) -> bool {
+    err.chain().any(|e| {
+        if let Some(io) = e.downcast_ref::<std::io::Error>() {
+            return io.kind() == std::io::ErrorKind::BrokenPipe;
+        }
+        if let Some(c) = e.downcast_ref::<csv::Error>() {
+            if let csv::ErrorKind::Io(io) = c.kind() {
+                return io.kind() == std::io::ErrorKind::BrokenPipe;
+            }
+        }
+        false
+    })
+}
+
+fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Filter(a) => filter::run(a),
+        Command::Simulate(a) => ring::run_simulate(a),
+        Command::Modes(a) => ring::run_modes(a),
+        Command::Params(a) => ring::run_params(a),
+        Command::Psd(a) => spectral::run_psd(a),
+        Command::Road(a) => road::run_road(a),
+        Command::Classify(a) => spectral::run_classify(a),
+        Command::Study(a) => study::run_study(a),
+        Command::Completions { shell } => {
+            let mut cmd = Cli::command();
+            let mut out = std::io::stdout().lock();
+            clap_complete::generate(shell, &mut cmd, "envsim", &mut out);
+            Ok(())
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) if is_broken_pipe(&err) => ExitCode::SUCCESS,
+        Err(err) => {
+            let usage = err.chain().any(|e| e.is::<UsageError>());
+            let mut msg = String::new();
+            for (i, e) in err.chain().enumerate() {
+                if i > 0 {
+                    msg.push_str(": ");
+                }
+                msg.push_str(&e.to_string());
+            }
+            eprintln!("envsim: error: {msg}");
+            if usage {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
+        }
+    }
+}

@@ -1,0 +1,10 @@
+//! `envsim` subcommands of this module (being built: see its issue).
+
+/// Arguments (being built).
+#[derive(Debug, clap::Args)]
+pub struct StudyArgs {}
+
+/// Not built yet: this subcommand belongs to an open issue.
+pub fn run_study(_args: StudyArgs) -> anyhow::Result<()> {
+    anyhow::bail!("this subcommand is not built yet")
+}

@@ -1,0 +1,27 @@
+//! Python bindings of envsim: the extension module `envsim._envsim`.
+//!
+//! Glue only: numpy arrays in, library calls with the GIL released, numpy
+//! arrays out. Errors of the library crates surface as `envsim.EnvsimError`
+//! (a `ValueError`).
+
+mod envelope;
+mod error;
+mod ring;
+mod road;
+mod spectral;
+mod study;
+
+use pyo3::prelude::*;
+
+/// The extension module.
+#[pymodule]
+fn _envsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("EnvsimError", m.py().get_type::<error::EnvsimError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    envelope::register(m)?;
+    ring::register(m)?;
+    spectral::register(m)?;
+    road::register(m)?;
+    study::register(m)?;
+    Ok(())
+}

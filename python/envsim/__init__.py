@@ -1,0 +1,12 @@
+"""envsim: tyre terrain-envelope filtering and rigid-ring tyre response.
+
+The numerics live in the Rust extension module ``envsim._envsim``; this package
+re-exports its public functions. Bad input raises :class:`EnvsimError`, a
+:class:`ValueError`.
+"""
+
+from . import _envsim
+from ._envsim import *  # noqa: F401,F403
+from ._envsim import EnvsimError, __version__
+
+__all__ = [name for name in dir(_envsim) if not name.startswith("_")] + ["__version__"]
