@@ -1,8 +1,73 @@
-//! envsim-road (work in progress: see the crate's issue).
+//! # envsim-road
+//!
+//! Road profiles for tyre and vehicle simulation:
+//!
+//! * [`iso8608`]: random roads of ISO 8608 with the displacement PSD
+//!   `Gd(n) = Gd(n0) (n/n0)^(−w)`, `n0 = 0.1` cycles/m, classes A–H at their
+//!   geometric means ([`IsoClass`]) or any `Gd(n0)` and waviness `w`, synthesised
+//!   as random-phase harmonics by one inverse real FFT with a seeded ChaCha20
+//!   generator ([`iso8608::generate`]);
+//! * [`classify`]: the ISO 8608 class of a profile from its Welch PSD
+//!   (least-squares fit of `Gd(n0)` with the exponent fixed at 2, and free);
+//! * [`obstacle`]: step, rectangular cleat, ramp, sine and pothole test roads.
+//!
+//! Units: x and z in m, spatial frequency `n` in cycles/m, `Gd` in
+//! m²/(cycles/m) = m³ (one-sided: `∫_0^∞ Gd(n) dn` is the height variance).
+//!
+//! ```
+//! use envsim_road::{classify, iso8608, Iso8608Params, IsoClass};
+//! let road = iso8608::generate(&Iso8608Params::class(IsoClass::B, 1000.0, 0.05, 42)).unwrap();
+//! let rms = (road.z.iter().map(|z| z * z).sum::<f64>() / road.z.len() as f64).sqrt();
+//! let expect = iso8608::analytic_rms(IsoClass::B.gd_n0(), 2.0, 0.011, 10.0);
+//! assert!((rms / expect - 1.0).abs() < 0.1);
+//! assert_eq!(classify(&road.z, road.dx).unwrap().class, IsoClass::B);
+//! ```
 #![deny(missing_docs)]
 
+mod classify;
+pub mod iso8608;
+pub mod obstacle;
+
+pub use classify::{Classification, ClassifyConfig, classify, classify_with};
+pub use iso8608::{Iso8608Params, IsoClass, Roughness};
+pub use obstacle::{Obstacle, ObstacleParams};
+
+/// A uniformly sampled road profile: `z[i]` is the height (m) at
+/// `x = x0 + i dx` (m).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Profile {
+    /// Position of the first sample, m.
+    pub x0: f64,
+    /// Sample spacing, m.
+    pub dx: f64,
+    /// Heights, m.
+    pub z: Vec<f64>,
+}
+
+impl Profile {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.z.len()
+    }
+
+    /// Whether there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.z.is_empty()
+    }
+
+    /// Position of sample `i`, `x0 + i dx`.
+    pub fn x(&self, i: usize) -> f64 {
+        self.x0 + i as f64 * self.dx
+    }
+
+    /// All positions.
+    pub fn xs(&self) -> Vec<f64> {
+        (0..self.z.len()).map(|i| self.x(i)).collect()
+    }
+}
+
 /// Errors of this crate.
-#[derive(Debug, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
     /// A parameter is out of its valid range.
@@ -15,4 +80,52 @@ pub enum Error {
         /// Why it is invalid.
         reason: &'static str,
     },
+    /// Not an ISO 8608 class letter.
+    #[error("unknown ISO 8608 class {name:?} (expected a letter A to H)")]
+    UnknownClass {
+        /// What was given.
+        name: String,
+    },
+    /// No harmonic or PSD bin falls in the band.
+    #[error(
+        "the band [{n_min}, {n_max}] cycles/m holds no frequency of this road \
+         (resolution {dn} cycles/m, Nyquist {nyquist} cycles/m)"
+    )]
+    EmptyBand {
+        /// Lower edge, cycles/m.
+        n_min: f64,
+        /// Upper edge, cycles/m.
+        n_max: f64,
+        /// Frequency resolution, cycles/m.
+        dn: f64,
+        /// Nyquist frequency `1/(2dx)`, cycles/m.
+        nyquist: f64,
+    },
+    /// A height is NaN or infinite.
+    #[error("z[{index}] = {value} is not finite")]
+    NonFinite {
+        /// Index of the sample.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// The profile is too short to classify.
+    #[error("{samples} samples are too few to classify ({reason}; need at least {needed})")]
+    TooShortToClassify {
+        /// Samples given.
+        samples: usize,
+        /// Samples needed.
+        needed: usize,
+        /// Why.
+        reason: &'static str,
+    },
+    /// The profile has no roughness in the band (constant or too smooth).
+    #[error("the profile has zero PSD at {n} cycles/m: it is flat (constant), nothing to classify")]
+    Flat {
+        /// First frequency with zero PSD, cycles/m.
+        n: f64,
+    },
+    /// An error of the spectral estimate.
+    #[error(transparent)]
+    Spectral(#[from] envsim_spectral::Error),
 }

@@ -1,8 +1,63 @@
-//! envsim-spectral (work in progress: see the crate's issue).
+//! # envsim-spectral
+//!
+//! Spectral tools for tyre forces and road profiles, with the conventions of
+//! `scipy.signal` (same inputs, same numbers):
+//!
+//! * [`Welch`] / [`welch`]: Welch's averaged, windowed, detrended periodogram
+//!   (power spectral density), plus [`csd`] (cross-spectrum), [`coherence`] and
+//!   [`frf_h1`] (`H1 = Pxy / Pxx`); [`periodogram`] (one segment);
+//! * [`WelchStream`]: the same PSD computed on a stream, `O(nperseg)` memory;
+//! * [`band_rms`] (PSD integrated over a band) and [`third_octave_bands`].
+//!
+//! ## Conventions
+//!
+//! * **One-sided.** Only `f_k = k fs / nfft`, `k = 0 ..= ⌊nfft/2⌋`, are returned;
+//!   all bins but DC (and Nyquist for even `nfft`) are doubled, so the integral
+//!   of the PSD over `[0, fs/2]` is the signal's variance.
+//! * **Units.** Frequencies are in the unit of `fs`: give `fs` in Hz for a time
+//!   signal (the PSD of a force in N is in N²/Hz), or `fs = 1/dx` in cycles/m for a
+//!   road profile (the PSD of a height in m is in m²/(cycles/m) = m³, the unit of
+//!   ISO 8608's `Gd(n)`). A temporal frequency is `f = V n` at speed `V`.
+//! * **Segments.** `nperseg` samples per segment, consecutive segments overlap by
+//!   `noverlap` (default `nperseg/2`), the segment is detrended (default: its mean
+//!   removed), multiplied by the window (default: periodic Hann) and zero-padded
+//!   to `nfft` (default `nperseg`). Trailing samples that do not fill a segment
+//!   are ignored; fewer than `nperseg` samples is an error, not a silent
+//!   shrinking of `nperseg` (scipy warns and shrinks).
+//! * **Scaling.** `density`: `1/(fs Σw²)`; `spectrum`: `1/(Σw)²` (see [`Scaling`]).
+//! * **Cross-spectrum.** `Pxy = mean conj(X) Y`, as scipy: the phase of `Pxy` is
+//!   the phase of `y` relative to `x`.
+//!
+//! The FFT (realfft) is planned once per [`Welch`] and the window and scale are
+//! precomputed; a call allocates one workspace and nothing per segment.
+//!
+//! ```
+//! use envsim_spectral::{band_rms, welch, WelchConfig};
+//! // A 5 Hz sine of amplitude 2 sampled at 200 Hz: its RMS is sqrt(2).
+//! let fs = 200.0;
+//! let x: Vec<f64> = (0..20_000)
+//!     .map(|i| 2.0 * (2.0 * std::f64::consts::PI * 5.0 * i as f64 / fs).sin())
+//!     .collect();
+//! let p = welch(&x, fs, &WelchConfig { nperseg: 1000, ..Default::default() }).unwrap();
+//! let rms = band_rms(&p.freq, &p.values, 3.0, 7.0).unwrap();
+//! assert!((rms - 2f64.sqrt()).abs() < 1e-3);
+//! ```
 #![deny(missing_docs)]
 
+mod bands;
+mod welch;
+mod window;
+
+pub use bands::{Band, band_rms, third_octave_bands};
+pub use realfft::num_complex::Complex64;
+pub use welch::{
+    CrossSpectrum, Frf, PeriodogramConfig, Spectrum, Welch, WelchConfig, WelchStream, coherence,
+    csd, frf_h1, periodogram, welch,
+};
+pub use window::{Detrend, Scaling, Window};
+
 /// Errors of this crate.
-#[derive(Debug, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
     /// A parameter is out of its valid range.
@@ -14,5 +69,71 @@ pub enum Error {
         value: f64,
         /// Why it is invalid.
         reason: &'static str,
+    },
+    /// A name (window, detrend, scaling) is not known.
+    #[error("unknown {what} {name:?} (expected one of: {expected})")]
+    UnknownName {
+        /// What was being named.
+        what: &'static str,
+        /// The name given.
+        name: String,
+        /// The accepted names.
+        expected: &'static str,
+    },
+    /// Fewer samples than one segment needs.
+    #[error("{got} samples are fewer than the {needed} one segment needs (nperseg)")]
+    TooShort {
+        /// Samples needed.
+        needed: usize,
+        /// Samples given.
+        got: usize,
+    },
+    /// Two signals that must have the same length do not.
+    #[error("lengths differ: {x} and {y}")]
+    LengthMismatch {
+        /// Length of the first.
+        x: usize,
+        /// Length of the second.
+        y: usize,
+    },
+    /// A sample is NaN or infinite.
+    #[error("{signal}[{index}] = {value} is not finite")]
+    NonFinite {
+        /// Which signal (`x` or `y`).
+        signal: &'static str,
+        /// Index of the sample.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// Frequencies are not strictly increasing.
+    #[error("frequency [{index}] = {value} does not increase (after {previous})")]
+    NotIncreasing {
+        /// Index of the offending frequency.
+        index: usize,
+        /// Its value.
+        value: f64,
+        /// The value before it.
+        previous: f64,
+    },
+    /// A band with `lo >= hi` or non-finite edges.
+    #[error("invalid band [{lo}, {hi}]: need finite lo < hi")]
+    InvalidBand {
+        /// Lower edge.
+        lo: f64,
+        /// Upper edge.
+        hi: f64,
+    },
+    /// A band outside the frequencies of the spectrum.
+    #[error("band [{lo}, {hi}] lies outside the spectrum's range [{f_min}, {f_max}]")]
+    BandOutside {
+        /// Lower edge.
+        lo: f64,
+        /// Upper edge.
+        hi: f64,
+        /// Lowest frequency available.
+        f_min: f64,
+        /// Highest frequency available.
+        f_max: f64,
     },
 }

@@ -1,0 +1,670 @@
+//! Welch's averaged periodogram: PSD, cross-spectrum, coherence, FRF, and the
+//! streaming form.
+
+use std::sync::Arc;
+
+use realfft::num_complex::Complex64;
+use realfft::{RealFftPlanner, RealToComplex};
+use serde::{Deserialize, Serialize};
+
+use crate::{Detrend, Error, Scaling, Window};
+
+/// Parameters of a Welch estimate (everything but the sampling rate).
+///
+/// Defaults are those of `scipy.signal.welch`: `nperseg = 256`,
+/// `noverlap = nperseg / 2` (integer division), `nfft = nperseg`, periodic Hann
+/// window, constant detrend, density scaling.
+///
+/// ```
+/// use envsim_spectral::{WelchConfig, Window};
+/// let cfg = WelchConfig { nperseg: 1024, window: Window::Hamming, ..WelchConfig::default() };
+/// assert_eq!(cfg.noverlap, None); // means 512
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct WelchConfig {
+    /// Samples per segment (>= 1).
+    pub nperseg: usize,
+    /// Samples shared by consecutive segments (`< nperseg`); `None` = `nperseg / 2`.
+    pub noverlap: Option<usize>,
+    /// FFT length (`>= nperseg`, the segment is zero-padded); `None` = `nperseg`.
+    pub nfft: Option<usize>,
+    /// Window applied to each (detrended) segment.
+    pub window: Window,
+    /// Trend removed from each segment before windowing.
+    pub detrend: Detrend,
+    /// Density (units²/Hz) or spectrum (units²) scaling.
+    pub scaling: Scaling,
+}
+
+impl Default for WelchConfig {
+    fn default() -> Self {
+        Self {
+            nperseg: 256,
+            noverlap: None,
+            nfft: None,
+            window: Window::Hann,
+            detrend: Detrend::Constant,
+            scaling: Scaling::Density,
+        }
+    }
+}
+
+/// A one-sided real spectrum: PSD, power spectrum or coherence.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spectrum {
+    /// Frequencies `k fs / nfft`, `k = 0 ..= nfft/2`, in the units of `fs`
+    /// (Hz for time signals, cycles/m for road profiles).
+    pub freq: Vec<f64>,
+    /// The value at each frequency.
+    pub values: Vec<f64>,
+    /// How many segments were averaged.
+    pub n_segments: usize,
+}
+
+/// A one-sided complex cross-spectrum `Pxy`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CrossSpectrum {
+    /// Frequencies, as in [`Spectrum::freq`].
+    pub freq: Vec<f64>,
+    /// `Pxy = mean over segments of conj(X) Y`, scaled (see [`Welch`]).
+    pub values: Vec<Complex64>,
+    /// How many segments were averaged.
+    pub n_segments: usize,
+}
+
+/// A frequency-response estimate with its coherence.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frf {
+    /// Frequencies, as in [`Spectrum::freq`].
+    pub freq: Vec<f64>,
+    /// `H1 = Pxy / Pxx` (output over input; 0 where `Pxx = 0`).
+    pub h1: Vec<Complex64>,
+    /// Magnitude-squared coherence `|Pxy|² / (Pxx Pyy)` (0 where `Pxx Pyy = 0`).
+    pub coherence: Vec<f64>,
+    /// How many segments were averaged.
+    pub n_segments: usize,
+}
+
+/// A validated Welch estimator: window, scale and FFT plan built once, then
+/// cheap calls on any number of signals.
+///
+/// # Conventions (those of `scipy.signal.welch` / `csd` / `coherence`)
+///
+/// * Segments: segment `s` covers samples `[s·step, s·step + nperseg)` with
+///   `step = nperseg − noverlap`; there are `⌊(N − nperseg)/step⌋ + 1` of them. The
+///   last partial segment (samples after the last full one) is **dropped**, no
+///   padding. Fewer than `nperseg` samples is an error ([`Error::TooShort`]).
+/// * Each segment is detrended, multiplied by the window `w`, zero-padded to
+///   `nfft` and transformed: `X_k = Σ_i w_i x_i e^{−2πi ik/nfft}`.
+/// * Per segment `P_k = c · conj(X_k) Y_k` with `c = 1/(fs Σw²)` (density) or
+///   `c = 1/(Σw)²` (spectrum); the result is the **mean** over segments.
+/// * One-sided: bins `k = 0 ..= ⌊nfft/2⌋` at `f_k = k fs / nfft`; every bin except
+///   DC (and Nyquist when `nfft` is even) is doubled, so that `Σ_k P_k Δf` is the
+///   mean square of the (windowed, detrended) signal.
+/// * Units: density is `units² / (unit of fs)`: m²/Hz, N²/Hz, or for a road
+///   profile sampled with `fs = 1/dx` cycles/m, m²/(cycles/m) = m³ (ISO 8608 `Gd`).
+///
+/// No allocation happens per segment: one workspace per call.
+///
+/// ```
+/// use envsim_spectral::{Welch, WelchConfig};
+/// let fs = 100.0;
+/// let x: Vec<f64> = (0..4096).map(|i| (2.0 * std::f64::consts::PI * 12.5 * i as f64 / fs).sin()).collect();
+/// let welch = Welch::new(fs, &WelchConfig { nperseg: 512, ..Default::default() }).unwrap();
+/// let p = welch.psd(&x).unwrap();
+/// let peak = p.values.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap().0;
+/// assert_eq!(p.freq[peak], 12.5);
+/// ```
+#[derive(Clone)]
+pub struct Welch {
+    fs: f64,
+    nperseg: usize,
+    noverlap: usize,
+    nfft: usize,
+    detrend: Detrend,
+    window: Vec<f64>,
+    scale: f64,
+    fft: Arc<dyn RealToComplex<f64>>,
+}
+
+impl std::fmt::Debug for Welch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Welch")
+            .field("fs", &self.fs)
+            .field("nperseg", &self.nperseg)
+            .field("noverlap", &self.noverlap)
+            .field("nfft", &self.nfft)
+            .field("detrend", &self.detrend)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Summed `|X|²`, `|Y|²`, `conj(X) Y` and the segment count.
+type CrossSums = (Vec<f64>, Vec<f64>, Vec<Complex64>, usize);
+
+/// Scratch buffers of one Welch call (allocated once, reused for every segment).
+struct Workspace {
+    input: Vec<f64>,
+    x: Vec<Complex64>,
+    y: Vec<Complex64>,
+    scratch: Vec<Complex64>,
+}
+
+impl Welch {
+    /// Validates the configuration and plans the FFT.
+    ///
+    /// Errors: `fs` not finite and positive, `nperseg = 0`, `noverlap >= nperseg`,
+    /// `nfft < nperseg`.
+    pub fn new(fs: f64, config: &WelchConfig) -> Result<Self, Error> {
+        if !(fs.is_finite() && fs > 0.0) {
+            return Err(Error::InvalidParameter {
+                name: "fs",
+                value: fs,
+                reason: "the sampling rate must be finite and positive",
+            });
+        }
+        let nperseg = config.nperseg;
+        if nperseg == 0 {
+            return Err(Error::InvalidParameter {
+                name: "nperseg",
+                value: 0.0,
+                reason: "a segment needs at least one sample",
+            });
+        }
+        let noverlap = config.noverlap.unwrap_or(nperseg / 2);
+        if noverlap >= nperseg {
+            return Err(Error::InvalidParameter {
+                name: "noverlap",
+                value: noverlap as f64,
+                reason: "the overlap must be smaller than nperseg",
+            });
+        }
+        let nfft = config.nfft.unwrap_or(nperseg);
+        if nfft < nperseg {
+            return Err(Error::InvalidParameter {
+                name: "nfft",
+                value: nfft as f64,
+                reason: "nfft must be at least nperseg",
+            });
+        }
+        let window = config.window.coefficients(nperseg);
+        let scale = match config.scaling {
+            Scaling::Density => 1.0 / (fs * window.iter().map(|w| w * w).sum::<f64>()),
+            Scaling::Spectrum => {
+                let s: f64 = window.iter().sum();
+                1.0 / (s * s)
+            }
+        };
+        let fft = RealFftPlanner::<f64>::new().plan_fft_forward(nfft);
+        Ok(Self {
+            fs,
+            nperseg,
+            noverlap,
+            nfft,
+            detrend: config.detrend,
+            window,
+            scale,
+            fft,
+        })
+    }
+
+    /// Sampling rate given at construction.
+    pub fn fs(&self) -> f64 {
+        self.fs
+    }
+
+    /// Samples per segment.
+    pub fn nperseg(&self) -> usize {
+        self.nperseg
+    }
+
+    /// Overlap in samples (resolved default).
+    pub fn noverlap(&self) -> usize {
+        self.noverlap
+    }
+
+    /// FFT length (resolved default).
+    pub fn nfft(&self) -> usize {
+        self.nfft
+    }
+
+    /// Hop between segment starts, `nperseg − noverlap`.
+    pub fn step(&self) -> usize {
+        self.nperseg - self.noverlap
+    }
+
+    /// Number of one-sided bins, `nfft/2 + 1`.
+    pub fn n_freqs(&self) -> usize {
+        self.nfft / 2 + 1
+    }
+
+    /// The one-sided frequencies `k fs / nfft` (as `numpy.fft.rfftfreq`).
+    pub fn frequencies(&self) -> Vec<f64> {
+        let d = 1.0 / self.fs;
+        let val = 1.0 / (self.nfft as f64 * d);
+        (0..self.n_freqs()).map(|k| k as f64 * val).collect()
+    }
+
+    /// Number of full segments in `n` samples (0 if `n < nperseg`).
+    pub fn n_segments(&self, n: usize) -> usize {
+        if n < self.nperseg {
+            0
+        } else {
+            (n - self.nperseg) / self.step() + 1
+        }
+    }
+
+    fn workspace(&self) -> Workspace {
+        Workspace {
+            input: self.fft.make_input_vec(),
+            x: self.fft.make_output_vec(),
+            y: self.fft.make_output_vec(),
+            scratch: self.fft.make_scratch_vec(),
+        }
+    }
+
+    fn check(&self, x: &[f64], name: &'static str) -> Result<usize, Error> {
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                signal: name,
+                index: i,
+                value: x[i],
+            });
+        }
+        match self.n_segments(x.len()) {
+            0 => Err(Error::TooShort {
+                needed: self.nperseg,
+                got: x.len(),
+            }),
+            n => Ok(n),
+        }
+    }
+
+    /// Detrends, windows and transforms one segment into `out`.
+    fn transform(
+        &self,
+        seg: &[f64],
+        input: &mut [f64],
+        out: &mut [Complex64],
+        scratch: &mut [Complex64],
+    ) {
+        let n = self.nperseg;
+        debug_assert_eq!(seg.len(), n);
+        let w = &self.window;
+        match self.detrend {
+            Detrend::None => {
+                for ((o, &s), &wi) in input.iter_mut().zip(seg).zip(w) {
+                    *o = s * wi;
+                }
+            }
+            Detrend::Constant => {
+                let mean = seg.iter().sum::<f64>() / n as f64;
+                for ((o, &s), &wi) in input.iter_mut().zip(seg).zip(w) {
+                    *o = (s - mean) * wi;
+                }
+            }
+            Detrend::Linear => {
+                let mean = seg.iter().sum::<f64>() / n as f64;
+                let c = (n as f64 - 1.0) / 2.0;
+                let slope = if n > 1 {
+                    let sxx = n as f64 * ((n * n) as f64 - 1.0) / 12.0;
+                    seg.iter()
+                        .enumerate()
+                        .map(|(i, &s)| (i as f64 - c) * (s - mean))
+                        .sum::<f64>()
+                        / sxx
+                } else {
+                    0.0
+                };
+                for (i, ((o, &s), &wi)) in input.iter_mut().zip(seg).zip(w).enumerate() {
+                    *o = (s - mean - slope * (i as f64 - c)) * wi;
+                }
+            }
+        }
+        input[n..].fill(0.0);
+        self.fft
+            .process_with_scratch(input, out, scratch)
+            .expect("buffer sizes come from the plan");
+    }
+
+    /// Turns summed `|X|²` (or `conj(X)Y`) into the one-sided scaled mean.
+    fn finish_scale(&self, nseg: usize) -> impl Fn(usize) -> f64 + '_ {
+        let nf = self.n_freqs();
+        let even = self.nfft % 2 == 0;
+        let base = self.scale / nseg as f64;
+        move |k| {
+            let doubled = k > 0 && !(even && k == nf - 1);
+            if doubled { 2.0 * base } else { base }
+        }
+    }
+
+    /// Welch power spectral density of `x` (see the conventions above).
+    ///
+    /// Errors: a non-finite sample, fewer than `nperseg` samples.
+    pub fn psd(&self, x: &[f64]) -> Result<Spectrum, Error> {
+        let nseg = self.check(x, "x")?;
+        let mut ws = self.workspace();
+        let mut acc = vec![0.0; self.n_freqs()];
+        let step = self.step();
+        for s in 0..nseg {
+            let seg = &x[s * step..s * step + self.nperseg];
+            self.transform(seg, &mut ws.input, &mut ws.x, &mut ws.scratch);
+            accumulate_power(&mut acc, &ws.x);
+        }
+        Ok(self.finish_psd(acc, nseg))
+    }
+
+    fn finish_psd(&self, mut acc: Vec<f64>, nseg: usize) -> Spectrum {
+        let f = self.finish_scale(nseg);
+        for (k, a) in acc.iter_mut().enumerate() {
+            *a *= f(k);
+        }
+        Spectrum {
+            freq: self.frequencies(),
+            values: acc,
+            n_segments: nseg,
+        }
+    }
+
+    /// Sums of `|X|²`, `|Y|²` and `conj(X) Y` over the segments of two signals.
+    fn cross_sums(&self, x: &[f64], y: &[f64]) -> Result<CrossSums, Error> {
+        if x.len() != y.len() {
+            return Err(Error::LengthMismatch {
+                x: x.len(),
+                y: y.len(),
+            });
+        }
+        let nseg = self.check(x, "x")?;
+        self.check(y, "y")?;
+        let nf = self.n_freqs();
+        let mut ws = self.workspace();
+        let (mut pxx, mut pyy) = (vec![0.0; nf], vec![0.0; nf]);
+        let mut pxy = vec![Complex64::new(0.0, 0.0); nf];
+        let step = self.step();
+        for s in 0..nseg {
+            let r = s * step..s * step + self.nperseg;
+            self.transform(&x[r.clone()], &mut ws.input, &mut ws.x, &mut ws.scratch);
+            self.transform(&y[r], &mut ws.input, &mut ws.y, &mut ws.scratch);
+            for k in 0..nf {
+                let (a, b) = (ws.x[k], ws.y[k]);
+                pxx[k] += a.norm_sqr();
+                pyy[k] += b.norm_sqr();
+                pxy[k] += a.conj() * b;
+            }
+        }
+        Ok((pxx, pyy, pxy, nseg))
+    }
+
+    /// Cross-spectral density `Pxy = mean(conj(X) Y)` (scipy's `csd(x, y)`).
+    ///
+    /// Errors: lengths differ, a non-finite sample, fewer than `nperseg` samples.
+    pub fn csd(&self, x: &[f64], y: &[f64]) -> Result<CrossSpectrum, Error> {
+        let (_, _, mut pxy, nseg) = self.cross_sums(x, y)?;
+        let f = self.finish_scale(nseg);
+        for (k, p) in pxy.iter_mut().enumerate() {
+            *p *= f(k);
+        }
+        Ok(CrossSpectrum {
+            freq: self.frequencies(),
+            values: pxy,
+            n_segments: nseg,
+        })
+    }
+
+    /// Magnitude-squared coherence `|Pxy|² / (Pxx Pyy)` in `[0, 1]`
+    /// (scipy's `coherence`); 0 at bins where `Pxx Pyy = 0`.
+    pub fn coherence(&self, x: &[f64], y: &[f64]) -> Result<Spectrum, Error> {
+        let frf = self.frf_h1(x, y)?;
+        Ok(Spectrum {
+            freq: frf.freq,
+            values: frf.coherence,
+            n_segments: frf.n_segments,
+        })
+    }
+
+    /// Frequency-response estimate `H1 = Pxy / Pxx` from input `x` to output `y`,
+    /// with the coherence. Scaling cancels in both; bins where `Pxx = 0` get
+    /// `H1 = 0` and coherence 0 (no input power, nothing to estimate).
+    pub fn frf_h1(&self, x: &[f64], y: &[f64]) -> Result<Frf, Error> {
+        let (pxx, pyy, pxy, nseg) = self.cross_sums(x, y)?;
+        let f = self.finish_scale(nseg);
+        let mut h1 = Vec::with_capacity(pxx.len());
+        let mut coh = Vec::with_capacity(pxx.len());
+        for k in 0..pxx.len() {
+            let c = f(k);
+            let (sxx, syy, sxy) = (pxx[k] * c, pyy[k] * c, pxy[k] * c);
+            h1.push(if sxx > 0.0 {
+                sxy / sxx
+            } else {
+                Complex64::new(0.0, 0.0)
+            });
+            let d = sxx * syy;
+            coh.push(if d > 0.0 {
+                sxy.norm_sqr() / sxx / syy
+            } else {
+                0.0
+            });
+        }
+        Ok(Frf {
+            freq: self.frequencies(),
+            h1,
+            coherence: coh,
+            n_segments: nseg,
+        })
+    }
+
+    /// A streaming estimator with this configuration: push samples as they come,
+    /// memory `O(nperseg)`, the same numbers as [`Welch::psd`] on the whole signal.
+    ///
+    /// ```
+    /// use envsim_spectral::{Welch, WelchConfig};
+    /// let x: Vec<f64> = (0..1000).map(|i| ((i * 7919) % 101) as f64).collect();
+    /// let w = Welch::new(2.0, &WelchConfig { nperseg: 64, ..Default::default() }).unwrap();
+    /// let mut s = w.stream();
+    /// for &v in &x { s.push(v).unwrap(); }
+    /// assert_eq!(s.finish().unwrap(), w.psd(&x).unwrap());
+    /// ```
+    pub fn stream(&self) -> WelchStream {
+        WelchStream {
+            ws: self.workspace(),
+            acc: vec![0.0; self.n_freqs()],
+            buf: Vec::with_capacity(self.nperseg),
+            nseg: 0,
+            count: 0,
+            welch: self.clone(),
+        }
+    }
+}
+
+#[inline]
+fn accumulate_power(acc: &mut [f64], x: &[Complex64]) {
+    for (a, c) in acc.iter_mut().zip(x) {
+        *a += c.re * c.re + c.im * c.im;
+    }
+}
+
+/// Streaming Welch PSD (see [`Welch::stream`]).
+///
+/// Keeps one segment of samples, the FFT workspace and the running sums:
+/// `O(nperseg)` memory whatever the length of the input. Segments are processed
+/// as soon as they are complete, in the same order and with the same arithmetic
+/// as [`Welch::psd`], so the result is bit-identical.
+pub struct WelchStream {
+    welch: Welch,
+    ws: Workspace,
+    acc: Vec<f64>,
+    buf: Vec<f64>,
+    nseg: usize,
+    count: usize,
+}
+
+impl std::fmt::Debug for WelchStream {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("WelchStream")
+            .field("welch", &self.welch)
+            .field("samples", &self.count)
+            .field("segments", &self.nseg)
+            .finish_non_exhaustive()
+    }
+}
+
+impl WelchStream {
+    /// Adds one sample. Errors on a non-finite value (its index in the stream).
+    pub fn push(&mut self, v: f64) -> Result<(), Error> {
+        if !v.is_finite() {
+            return Err(Error::NonFinite {
+                signal: "x",
+                index: self.count,
+                value: v,
+            });
+        }
+        self.count += 1;
+        self.buf.push(v);
+        if self.buf.len() == self.welch.nperseg {
+            let w = &self.welch;
+            w.transform(
+                &self.buf,
+                &mut self.ws.input,
+                &mut self.ws.x,
+                &mut self.ws.scratch,
+            );
+            accumulate_power(&mut self.acc, &self.ws.x);
+            self.nseg += 1;
+            let step = w.step();
+            self.buf.drain(..step);
+        }
+        Ok(())
+    }
+
+    /// Adds a block of samples.
+    pub fn extend(&mut self, xs: &[f64]) -> Result<(), Error> {
+        xs.iter().try_for_each(|&v| self.push(v))
+    }
+
+    /// Samples pushed so far.
+    pub fn samples(&self) -> usize {
+        self.count
+    }
+
+    /// Full segments processed so far.
+    pub fn segments(&self) -> usize {
+        self.nseg
+    }
+
+    /// The PSD of everything pushed. Errors if fewer than `nperseg` samples came.
+    pub fn finish(self) -> Result<Spectrum, Error> {
+        if self.nseg == 0 {
+            return Err(Error::TooShort {
+                needed: self.welch.nperseg,
+                got: self.count,
+            });
+        }
+        Ok(self.welch.finish_psd(self.acc, self.nseg))
+    }
+}
+
+/// Welch PSD of `x` sampled at `fs` (builds a [`Welch`] and calls [`Welch::psd`]).
+///
+/// ```
+/// use envsim_spectral::{welch, WelchConfig};
+/// let x: Vec<f64> = (0..2048).map(|i| if i % 2 == 0 { 1.0 } else { -1.0 }).collect();
+/// let p = welch(&x, 10.0, &WelchConfig::default()).unwrap();
+/// assert_eq!(p.freq.len(), 129);
+/// assert_eq!(*p.freq.last().unwrap(), 5.0);
+/// ```
+pub fn welch(x: &[f64], fs: f64, config: &WelchConfig) -> Result<Spectrum, Error> {
+    Welch::new(fs, config)?.psd(x)
+}
+
+/// Cross-spectral density of `x` and `y` (scipy's `csd`).
+///
+/// ```
+/// use envsim_spectral::{csd, WelchConfig};
+/// let x: Vec<f64> = (0..512).map(|i| (i as f64 * 0.3).sin()).collect();
+/// let p = csd(&x, &x, 1.0, &WelchConfig::default()).unwrap();
+/// assert!(p.values.iter().all(|c| c.im.abs() <= 1e-12 * c.re.abs().max(1e-300)));
+/// ```
+pub fn csd(x: &[f64], y: &[f64], fs: f64, config: &WelchConfig) -> Result<CrossSpectrum, Error> {
+    Welch::new(fs, config)?.csd(x, y)
+}
+
+/// Magnitude-squared coherence of `x` and `y` (scipy's `coherence`).
+///
+/// ```
+/// use envsim_spectral::{coherence, WelchConfig};
+/// let x: Vec<f64> = (0..1024).map(|i| ((i * 37) % 11) as f64).collect();
+/// let y: Vec<f64> = x.iter().map(|v| 3.0 * v).collect();
+/// let c = coherence(&x, &y, 1.0, &WelchConfig::default()).unwrap();
+/// assert!(c.values[1..].iter().all(|v| (v - 1.0).abs() < 1e-9));
+/// ```
+pub fn coherence(x: &[f64], y: &[f64], fs: f64, config: &WelchConfig) -> Result<Spectrum, Error> {
+    Welch::new(fs, config)?.coherence(x, y)
+}
+
+/// FRF estimate `H1 = Pxy/Pxx` and coherence (input `x`, output `y`).
+///
+/// ```
+/// use envsim_spectral::{frf_h1, WelchConfig};
+/// let x: Vec<f64> = (0..1024).map(|i| ((i * 37) % 11) as f64 - 5.0).collect();
+/// let y: Vec<f64> = x.iter().map(|v| -2.0 * v).collect();
+/// let h = frf_h1(&x, &y, 1.0, &WelchConfig::default()).unwrap();
+/// assert!((h.h1[3].re + 2.0).abs() < 1e-12 && h.h1[3].im.abs() < 1e-12);
+/// ```
+pub fn frf_h1(x: &[f64], y: &[f64], fs: f64, config: &WelchConfig) -> Result<Frf, Error> {
+    Welch::new(fs, config)?.frf_h1(x, y)
+}
+
+/// Options of a [`periodogram`]: one segment spanning the whole signal.
+///
+/// Defaults are `scipy.signal.periodogram`'s: boxcar window, `nfft = N`,
+/// constant detrend, density scaling.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct PeriodogramConfig {
+    /// Window over the whole signal.
+    pub window: Window,
+    /// FFT length (`>= N`); `None` = `N`.
+    pub nfft: Option<usize>,
+    /// Trend removed before windowing.
+    pub detrend: Detrend,
+    /// Density or spectrum scaling.
+    pub scaling: Scaling,
+}
+
+impl Default for PeriodogramConfig {
+    fn default() -> Self {
+        Self {
+            window: Window::Boxcar,
+            nfft: None,
+            detrend: Detrend::Constant,
+            scaling: Scaling::Density,
+        }
+    }
+}
+
+/// Periodogram of `x`: a Welch estimate with a single segment of all `N`
+/// samples (`nperseg = N`, no overlap). With the boxcar window and density
+/// scaling, `Σ_k P_k fs/N` equals the mean square of the detrended signal.
+///
+/// ```
+/// use envsim_spectral::{periodogram, PeriodogramConfig};
+/// let x = [1.0, -1.0, 1.0, -1.0];
+/// let p = periodogram(&x, 1.0, &PeriodogramConfig::default()).unwrap();
+/// assert_eq!(p.freq, vec![0.0, 0.25, 0.5]);
+/// assert!((p.values[2] - 4.0).abs() < 1e-12); // all the power at Nyquist: 1 = 4 * 0.25
+/// ```
+pub fn periodogram(x: &[f64], fs: f64, config: &PeriodogramConfig) -> Result<Spectrum, Error> {
+    if x.is_empty() {
+        return Err(Error::TooShort { needed: 1, got: 0 });
+    }
+    let cfg = WelchConfig {
+        nperseg: x.len(),
+        noverlap: Some(0),
+        nfft: config.nfft,
+        window: config.window,
+        detrend: config.detrend,
+        scaling: config.scaling,
+    };
+    Welch::new(fs, &cfg)?.psd(x)
+}
