@@ -12,3 +12,4 @@ pub use envsim_envelope as envelope;
 pub use envsim_ringmodel as ringmodel;
 pub use envsim_road as road;
 pub use envsim_spectral as spectral;
+pub mod pipeline;

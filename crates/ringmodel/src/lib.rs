@@ -1,18 +1,180 @@
-//! envsim-ringmodel (work in progress: see the crate's issue).
+//! # envsim-ringmodel
+//!
+//! A vertical rigid-ring tyre model: a chain of point masses joined by
+//! parallel spring–damper links, top to bottom
+//! `[top] – rim/wheel – belt (the rigid ring) – [tread] – road`, driven by an
+//! effective road `w(x)` with slope `β = dw/dx` (from an envelope model).
+//!
+//! * [`TyreParams`]: plain serde parameters (TOML), with the presets
+//!   [`TyreParams::tno_205_60_r15`] (default), [`TyreParams::quarter_car`] and
+//!   [`TyreParams::seed`].
+//! * [`Model`]: the validated model; [`Model::modes`] (eigen-analysis of the
+//!   linearised in-contact system), [`Model::linear_system`] (`M`, `C`, `K`),
+//!   [`Model::rk4_step_limit`].
+//! * [`Stepper`]: one fixed step of [`Integrator::Rk4`],
+//!   [`Integrator::Implicit`] (trapezoidal / Newmark average acceleration
+//!   with lift-off resolved inside the step) or [`Integrator::Exact`]
+//!   (matrix exponential, first-order hold), with a [`StopReason`].
+//! * [`Simulator`]: streaming, one [`Row`] per pushed [`RoadSample`]; and
+//!   [`simulate`], the whole-run convenience.
+//!
+//! ## Conventions
+//! * SI units; heights and displacements positive up; forces in links
+//!   positive in compression.
+//! * Displacements `z_<mass>` are measured from the static equilibrium on a
+//!   flat road at the initial road height `w[0]`; the run starts there, at rest.
+//! * Time base: sample `i` is at `t = i dx / V`; between samples the road is
+//!   linear in time (`w` and `β` interpolated), its velocity `ẇ = V Δw/dx`
+//!   drives the contact damper.
+//! * The contact link pushes, never pulls: `f_z = max(0, k_eff s + c ṡ) cos α`
+//!   while the compression `s > 0`, else 0 (see [`Model`]).
+//!
+//! ```
+//! use envsim_ringmodel::{simulate, Integrator, RoadSample, SimOptions, TyreParams};
+//! // a 10 mm step at 10 m/s, sampled every millimetre
+//! let road: Vec<RoadSample> = (0..2000)
+//!     .map(|i| RoadSample { w: if i < 1000 { 0.0 } else { 0.01 }, beta: 0.0 })
+//!     .collect();
+//! let opts = SimOptions::new(0.001, 10.0).with_integrator(Integrator::Implicit);
+//! let out = simulate(&TyreParams::tno_205_60_r15(), &road, &opts).unwrap();
+//! let fz = out.column("fz").unwrap();
+//! assert_eq!(fz[0], 4000.0);
+//! assert!(fz.iter().cloned().fold(0.0, f64::max) > 4000.0 + 1000.0);
+//! ```
 #![deny(missing_docs)]
+// Index loops over the few masses of the chain read like the formulas.
+#![allow(clippy::needless_range_loop)]
+
+mod model;
+mod params;
+mod sim;
+
+pub use model::{LinearSystem, Model, Modes};
+pub use params::{
+    ContactParams, MAX_MASSES, MassParams, PRESETS, STANDARD_GRAVITY, TopKind, TopParams,
+    TyreParams, tno,
+};
+pub use sim::{
+    Integrator, Output, RoadSample, Row, SimOptions, Simulator, State, Stepper, StopReason,
+    simulate,
+};
+
+/// `|R(z)|` of classic RK4 at `z = re + i·im`, `R(z) = 1 + z + z²/2 + z³/6 + z⁴/24`
+/// (the step's amplification factor on `y' = λy` with `z = λh`).
+pub fn rk4_amplification(re: f64, im: f64) -> f64 {
+    model::rk4_amplification(re, im)
+}
 
 /// Errors of this crate.
-#[derive(Debug, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
     /// A parameter is out of its valid range.
-    #[error("invalid parameter {name} = {value}: {reason}")]
+    #[error("invalid parameter {key} = {value}: {reason}")]
     InvalidParameter {
-        /// Parameter name.
+        /// The key, as in the TOML file (`mass[1].k`, `contact.c`, ...).
+        key: String,
+        /// Offending value.
+        value: f64,
+        /// Why it is invalid.
+        reason: &'static str,
+    },
+    /// A mass name is not a short lower-case identifier.
+    #[error("invalid parameter {key} = {name:?}: a mass name is 1-32 characters of a-z, 0-9, _")]
+    InvalidName {
+        /// The key.
+        key: String,
+        /// The name given.
+        name: String,
+    },
+    /// Two masses have the same name.
+    #[error("invalid parameter {key} = {name:?}: the name is used twice")]
+    DuplicateName {
+        /// The key.
+        key: String,
+        /// The name given.
+        name: String,
+    },
+    /// The TOML text could not be read (unknown key, missing key, wrong type);
+    /// the message names the key, line and column.
+    #[error("parameter file: {message}")]
+    Toml {
+        /// The parser's message.
+        message: String,
+    },
+    /// No preset of that name.
+    #[error("unknown preset {name:?} (presets: tno-205-60-r15, quarter-car, seed)")]
+    UnknownPreset {
+        /// The name asked for.
+        name: String,
+    },
+    /// No integrator of that name.
+    #[error("unknown integrator {name:?} (integrators: rk4, implicit, exact)")]
+    UnknownIntegrator {
+        /// The name asked for.
+        name: String,
+    },
+    /// A run option (`dx`, `speed`, `dt`) is out of range.
+    #[error("invalid {name} = {value}: {reason}")]
+    InvalidOption {
+        /// The option.
         name: &'static str,
         /// Offending value.
         value: f64,
         /// Why it is invalid.
         reason: &'static str,
     },
+    /// The time step exceeds the road sample period.
+    #[error(
+        "dt = {dt} s is longer than the road sample period dx/speed = {period} s \
+         (output is one row per road sample; use a smaller dt or resample the road)"
+    )]
+    DtTooLarge {
+        /// Requested step, s.
+        dt: f64,
+        /// `dx / speed`, s.
+        period: f64,
+    },
+    /// RK4 asked to step beyond its stability limit.
+    #[error(
+        "RK4 step dt = {dt:e} s is beyond its stability limit {limit:e} s for this model \
+         (set by its fastest mode); use --dt below the limit or --integrator implicit"
+    )]
+    Rk4Unstable {
+        /// The step asked for, s.
+        dt: f64,
+        /// The largest stable step, s.
+        limit: f64,
+    },
+    /// The exact integrator met a case that is not linear.
+    #[error(
+        "the exact integrator covers the linear in-contact case only, at t = {t} s {reason}; \
+         use rk4 or implicit"
+    )]
+    ExactNotApplicable {
+        /// Time, s.
+        t: f64,
+        /// What broke linearity.
+        reason: &'static str,
+    },
+    /// The state became non-finite.
+    #[error("the simulation produced a non-finite state at t = {t} s")]
+    NonFinite {
+        /// Time, s.
+        t: f64,
+    },
+    /// An input sample is not finite.
+    #[error("road sample {index}: {name} is not a finite number")]
+    NonFiniteInput {
+        /// Sample index (0-based).
+        index: u64,
+        /// Which input (`w` or `beta`).
+        name: &'static str,
+    },
+    /// No static equilibrium in contact with the road at the start.
+    #[error("no static equilibrium in contact with the road at the start (slope too steep?)")]
+    NoEquilibrium,
+    /// The eigen-analysis or the matrix exponential failed.
+    #[error("the eigen-analysis of the model failed (non-finite matrices)")]
+    Eigen,
 }

@@ -1,0 +1,466 @@
+//! The validated chain model: forces, the linearised system, modes, RK4's limit.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::Error;
+use crate::params::{MAX_MASSES, TopKind, TyreParams};
+
+/// The road input at one instant, relative to the reference height.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Input {
+    /// Effective road height minus the initial height, m.
+    pub w: f64,
+    /// Road velocity `dw/dt`, m/s.
+    pub wdot: f64,
+    /// `cos α`.
+    pub cos: f64,
+    /// `k_vr cos²α + k_cr sin²α`, N/m.
+    pub k_eff: f64,
+}
+
+/// A validated, ready-to-run chain model built from [`TyreParams`].
+///
+/// State variables are the displacements `z_j` (m, positive up) and
+/// velocities `v_j` of the masses from their static equilibrium on a flat road
+/// at the initial road height. With links numbered like the masses below
+/// them (link `j` sits above mass `j`; link `n` is the contact), the force in
+/// link `j` (compression positive) is
+///
+/// ```text
+/// F_j = F_j0 + k_j (z_j − z_{j−1}) + c_j (v_j − v_{j−1})       (z_{−1} = 0: fixed axle)
+/// ```
+///
+/// with the static preload `F_j0 = F0 − g Σ_{i≥j} m_i`, and the contact force is
+///
+/// ```text
+/// s   = F0/k_vr + w − z_b                        (compression, m)
+/// F_n = k_eff s + c_vr (ẇ − v_b),  k_eff = k_vr cos²α + k_cr sin²α
+/// f_z = F_n cos α   if s > 0 and F_n > 0,   else 0   (lift-off: never pulls)
+/// ```
+///
+/// so that `m_j a_j = F_{j+1} − F_j − m_j g`. Gravity and the preloads cancel
+/// exactly at rest, and the in-contact system at `α = 0` is linear:
+/// `M ä + C ż + K z = b_k w + b_c ẇ` ([`Model::linear_system`]).
+///
+/// ```
+/// use envsim_ringmodel::{Model, TyreParams};
+/// let model = Model::new(&TyreParams::tno_205_60_r15()).unwrap();
+/// let modes = model.modes().unwrap();
+/// assert!((modes.freq_hz[0] - 81.6).abs() < 0.2);
+/// ```
+#[derive(Debug, Clone)]
+pub struct Model {
+    params: TyreParams,
+    pub(crate) n: usize,
+    pub(crate) fixed: bool,
+    pub(crate) m: [f64; MAX_MASSES],
+    pub(crate) inv_m: [f64; MAX_MASSES],
+    /// Stiffness of the link above mass j (0 above a free top).
+    pub(crate) k: [f64; MAX_MASSES],
+    pub(crate) c: [f64; MAX_MASSES],
+    /// Static force in the link above mass j, N (compression positive).
+    pub(crate) f_link0: [f64; MAX_MASSES],
+    pub(crate) k_vr: f64,
+    pub(crate) k_cr: f64,
+    pub(crate) c_vr: f64,
+    /// Static contact load, N.
+    pub(crate) f0: f64,
+    names: Vec<String>,
+}
+
+/// The linearised in-contact system at zero slope:
+/// `M z̈ + C ż + K z = b_k w + b_c ẇ`, in the model's deviation coordinates.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearSystem {
+    /// Mass matrix (diagonal), kg.
+    pub m: DMatrix<f64>,
+    /// Damping matrix (tridiagonal), N·s/m.
+    pub c: DMatrix<f64>,
+    /// Stiffness matrix (tridiagonal), N/m.
+    pub k: DMatrix<f64>,
+    /// Force per metre of road height (`k_vr` on the lowest mass), N/m.
+    pub b_k: DVector<f64>,
+    /// Force per m/s of road velocity (`c_vr` on the lowest mass), N·s/m.
+    pub b_c: DVector<f64>,
+}
+
+impl LinearSystem {
+    /// First-order form `ẋ = A x + B [w, ẇ]ᵀ` with `x = [z; v]` (2n states).
+    pub fn state_space(&self) -> (DMatrix<f64>, DMatrix<f64>) {
+        let n = self.m.nrows();
+        let mut a = DMatrix::zeros(2 * n, 2 * n);
+        let mut b = DMatrix::zeros(2 * n, 2);
+        for i in 0..n {
+            a[(i, n + i)] = 1.0;
+            let im = 1.0 / self.m[(i, i)];
+            for j in 0..n {
+                a[(n + i, j)] = -self.k[(i, j)] * im;
+                a[(n + i, n + j)] = -self.c[(i, j)] * im;
+            }
+            b[(n + i, 0)] = self.b_k[i] * im;
+            b[(n + i, 1)] = self.b_c[i] * im;
+        }
+        (a, b)
+    }
+}
+
+/// Natural frequencies, damping ratios and mode shapes of the linearised
+/// in-contact model (lowest frequency first).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Modes {
+    /// Undamped natural frequency `|λ| / 2π` of each mode, Hz, from the
+    /// eigenvalues `λ` of the state matrix `A`.
+    pub freq_hz: Vec<f64>,
+    /// Damping ratio `−Re λ / |λ|` of each mode.
+    pub damping_ratio: Vec<f64>,
+    /// Damped natural frequency `|Im λ| / 2π`, Hz (0 for an over-damped pair).
+    pub damped_freq_hz: Vec<f64>,
+    /// Mode shapes: `shapes[mode][mass]`, the undamped (classical) normal mode
+    /// `K φ = ω² M φ` paired with the damped mode by frequency order, scaled
+    /// so that the largest component is +1.
+    pub shapes: Vec<Vec<f64>>,
+    /// The mass names, in the order of the shape components.
+    pub names: Vec<String>,
+}
+
+impl Model {
+    /// Validates `params` and builds the model.
+    pub fn new(params: &TyreParams) -> Result<Self, Error> {
+        params.validate()?;
+        let n = params.masses.len();
+        let fixed = params.top.kind == TopKind::Fixed;
+        let f0 = params.static_load();
+        let mut m = [1.0; MAX_MASSES];
+        let mut inv_m = [1.0; MAX_MASSES];
+        let mut k = [0.0; MAX_MASSES];
+        let mut c = [0.0; MAX_MASSES];
+        let mut f_link0 = [0.0; MAX_MASSES];
+        for (j, mp) in params.masses.iter().enumerate() {
+            m[j] = mp.mass;
+            inv_m[j] = 1.0 / mp.mass;
+            k[j] = mp.k;
+            c[j] = mp.c;
+            let below: f64 = params.masses[j..].iter().map(|q| q.mass).sum();
+            f_link0[j] = if j == 0 && !fixed {
+                0.0
+            } else {
+                f0 - params.gravity * below
+            };
+        }
+        Ok(Model {
+            params: params.clone(),
+            n,
+            fixed,
+            m,
+            inv_m,
+            k,
+            c,
+            f_link0,
+            k_vr: params.contact.k,
+            k_cr: params.k_cr(),
+            c_vr: params.contact.c,
+            f0,
+            names: params.masses.iter().map(|q| q.name.clone()).collect(),
+        })
+    }
+
+    /// The parameters the model was built from.
+    pub fn params(&self) -> &TyreParams {
+        &self.params
+    }
+
+    /// Number of masses.
+    pub fn n_masses(&self) -> usize {
+        self.n
+    }
+
+    /// The mass names, top to bottom.
+    pub fn mass_names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// Static contact force on a flat road, N.
+    pub fn static_load(&self) -> f64 {
+        self.f0
+    }
+
+    /// Static force in the top link, N: the link to the fixed axle, or with a
+    /// free top the link below the first mass (the suspension of a quarter
+    /// car; the contact when there is a single mass).
+    pub fn static_top_force(&self) -> f64 {
+        match self.top_link() {
+            Some(j) => self.f_link0[j],
+            None => self.f0,
+        }
+    }
+
+    /// Index of the top link (None: the contact is the top link).
+    pub(crate) fn top_link(&self) -> Option<usize> {
+        if self.fixed {
+            Some(0)
+        } else if self.n >= 2 {
+            Some(1)
+        } else {
+            None
+        }
+    }
+
+    /// The road input at slope `beta` (dw/dx), height `w`, velocity `wdot`.
+    #[inline]
+    pub(crate) fn input(&self, w: f64, wdot: f64, beta: f64) -> Input {
+        if beta == 0.0 {
+            return Input {
+                w,
+                wdot,
+                cos: 1.0,
+                k_eff: self.k_vr,
+            };
+        }
+        let b2 = beta * beta;
+        let inv = 1.0 / (1.0 + b2);
+        Input {
+            w,
+            wdot,
+            cos: inv.sqrt(),
+            k_eff: (self.k_vr + self.k_cr * b2) * inv,
+        }
+    }
+
+    /// Contact force `f_z` (vertical, N) for bottom displacement `zb`,
+    /// velocity `vb`; 0 when lifted off.
+    #[inline]
+    pub(crate) fn contact_force(&self, zb: f64, vb: f64, inp: &Input) -> f64 {
+        let dz = inp.w - zb;
+        // compression s = F0/k_vr + dz > 0
+        if self.f0 + self.k_vr * dz <= 0.0 {
+            return 0.0;
+        }
+        let fn_ = self.f0 * (inp.k_eff / self.k_vr) + inp.k_eff * dz + self.c_vr * (inp.wdot - vb);
+        if fn_ > 0.0 { fn_ * inp.cos } else { 0.0 }
+    }
+
+    /// Accelerations of the masses; returns the contact force too.
+    #[inline]
+    pub(crate) fn accel(
+        &self,
+        z: &[f64; MAX_MASSES],
+        v: &[f64; MAX_MASSES],
+        inp: &Input,
+        a: &mut [f64; MAX_MASSES],
+    ) -> f64 {
+        let n = self.n;
+        let fz = self.contact_force(z[n - 1], v[n - 1], inp);
+        // deviation force in the link above mass j
+        let mut above = if self.fixed {
+            self.k[0] * z[0] + self.c[0] * v[0]
+        } else {
+            0.0
+        };
+        for j in 0..n {
+            let below = if j + 1 < n {
+                self.k[j + 1] * (z[j + 1] - z[j]) + self.c[j + 1] * (v[j + 1] - v[j])
+            } else {
+                fz - self.f0
+            };
+            a[j] = (below - above) * self.inv_m[j];
+            above = below;
+        }
+        fz
+    }
+
+    /// Total force in the top link, N (see [`Model::static_top_force`]).
+    #[inline]
+    pub(crate) fn top_force(&self, z: &[f64; MAX_MASSES], v: &[f64; MAX_MASSES], fz: f64) -> f64 {
+        match self.top_link() {
+            Some(0) => self.f_link0[0] + self.k[0] * z[0] + self.c[0] * v[0],
+            Some(j) => {
+                self.f_link0[j] + self.k[j] * (z[j] - z[j - 1]) + self.c[j] * (v[j] - v[j - 1])
+            }
+            None => fz,
+        }
+    }
+
+    /// The linearised in-contact system at zero slope, in the model's
+    /// deviation coordinates.
+    pub fn linear_system(&self) -> LinearSystem {
+        self.linear_system_with(self.k_vr, self.c_vr)
+    }
+
+    fn linear_system_with(&self, kb: f64, cb: f64) -> LinearSystem {
+        let n = self.n;
+        let mut m = DMatrix::zeros(n, n);
+        let mut k = DMatrix::zeros(n, n);
+        let mut c = DMatrix::zeros(n, n);
+        for j in 0..n {
+            m[(j, j)] = self.m[j];
+            if j == 0 {
+                if self.fixed {
+                    k[(0, 0)] += self.k[0];
+                    c[(0, 0)] += self.c[0];
+                }
+            } else {
+                for (mat, val) in [(&mut k, self.k[j]), (&mut c, self.c[j])] {
+                    mat[(j, j)] += val;
+                    mat[(j - 1, j - 1)] += val;
+                    mat[(j, j - 1)] -= val;
+                    mat[(j - 1, j)] -= val;
+                }
+            }
+        }
+        k[(n - 1, n - 1)] += kb;
+        c[(n - 1, n - 1)] += cb;
+        let mut b_k = DVector::zeros(n);
+        let mut b_c = DVector::zeros(n);
+        b_k[n - 1] = kb;
+        b_c[n - 1] = cb;
+        LinearSystem { m, c, k, b_k, b_c }
+    }
+
+    /// Eigen-analysis of the linearised in-contact system (the paper's
+    /// "spectral decomposition"): eigenvalues `λ` of the state matrix `A`,
+    /// one mode per complex-conjugate pair, `f = |λ|/2π`, `ζ = −Re λ/|λ|`.
+    /// Over-damped modes (real eigenvalue pairs) are paired in sorted order:
+    /// `ω = sqrt(λ₁λ₂)`, `ζ = −(λ₁+λ₂)/(2ω)`.
+    pub fn modes(&self) -> Result<Modes, Error> {
+        let sys = self.linear_system();
+        let (a, _) = sys.state_space();
+        let eig = a.complex_eigenvalues();
+        let mut pairs: Vec<(f64, f64, f64)> = Vec::new(); // (omega, zeta, omega_d)
+        let mut reals: Vec<f64> = Vec::new();
+        let scale = eig.iter().map(|l| l.norm()).fold(0.0, f64::max).max(1.0);
+        for l in eig.iter() {
+            if !(l.re.is_finite() && l.im.is_finite()) {
+                return Err(Error::Eigen);
+            }
+            if l.im.abs() <= 1e-12 * scale {
+                reals.push(l.re);
+            } else if l.im > 0.0 {
+                let w = l.norm();
+                pairs.push((w, -l.re / w, l.im));
+            }
+        }
+        reals.sort_by(|x, y| x.total_cmp(y));
+        for ch in reals.chunks(2) {
+            if ch.len() == 2 {
+                let w = (ch[0] * ch[1]).abs().sqrt();
+                pairs.push((w, -(ch[0] + ch[1]) / (2.0 * w), 0.0));
+            }
+        }
+        pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
+        // Undamped shapes: M^{-1/2} K M^{-1/2} u = w^2 u, phi = M^{-1/2} u.
+        let n = self.n;
+        let mut s = DMatrix::zeros(n, n);
+        for i in 0..n {
+            for j in 0..n {
+                s[(i, j)] = sys.k[(i, j)] / (self.m[i] * self.m[j]).sqrt();
+            }
+        }
+        let se = s.symmetric_eigen();
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&x, &y| se.eigenvalues[x].total_cmp(&se.eigenvalues[y]));
+        let shapes = order
+            .iter()
+            .map(|&col| {
+                let mut phi: Vec<f64> = (0..n)
+                    .map(|i| se.eigenvectors[(i, col)] / self.m[i].sqrt())
+                    .collect();
+                let big = phi
+                    .iter()
+                    .copied()
+                    .fold(0.0_f64, |acc, x| if x.abs() > acc.abs() { x } else { acc });
+                if big != 0.0 {
+                    phi.iter_mut().for_each(|x| *x /= big);
+                }
+                phi
+            })
+            .collect();
+        let two_pi = 2.0 * std::f64::consts::PI;
+        Ok(Modes {
+            freq_hz: pairs.iter().map(|p| p.0 / two_pi).collect(),
+            damping_ratio: pairs.iter().map(|p| p.1).collect(),
+            damped_freq_hz: pairs.iter().map(|p| p.2 / two_pi).collect(),
+            shapes,
+            names: self.names.clone(),
+        })
+    }
+
+    /// The largest fixed step for which classic RK4 is stable on this model,
+    /// s: the smallest over the eigenvalues `λ` of the stiffest linearisation
+    /// of `r(θ)/|λ|`, where `r(θ)` is where the ray `arg z = θ = arg λ` leaves
+    /// the RK4 stability region `|1 + z + z²/2 + z³/6 + z⁴/24| ≤ 1`
+    /// (`r = 2√2` on the imaginary axis).
+    ///
+    /// The stiffest linearisation is the in-contact one with the slope that
+    /// maximises the contact stiffness `cos α (k_vr cos²α + k_cr sin²α)` (the
+    /// flat road unless `k_cr > 1.5 k_vr`).
+    pub fn rk4_step_limit(&self) -> f64 {
+        let kb = self.stiffest_contact();
+        let (a, _) = self.linear_system_with(kb, self.c_vr).state_space();
+        let eig = a.complex_eigenvalues();
+        let mut limit = f64::INFINITY;
+        for l in eig.iter() {
+            let r = l.norm();
+            if r == 0.0 {
+                continue;
+            }
+            let theta = l.im.atan2(l.re);
+            limit = limit.min(rk4_radius(theta) / r);
+        }
+        limit
+    }
+
+    fn stiffest_contact(&self) -> f64 {
+        // f(b) = (k_vr + k_cr b) (1 + b)^{-3/2}, b = tan²α ≥ 0
+        let b = 2.0 - 3.0 * self.k_vr / self.k_cr.max(f64::MIN_POSITIVE);
+        if self.k_cr > 1.5 * self.k_vr && b > 0.0 {
+            (self.k_vr + self.k_cr * b) * (1.0 + b).powf(-1.5)
+        } else {
+            self.k_vr
+        }
+    }
+}
+
+/// `|R(z)|` of classic RK4, `R(z) = 1 + z + z²/2 + z³/6 + z⁴/24`.
+pub(crate) fn rk4_amplification(re: f64, im: f64) -> f64 {
+    // Horner in complex arithmetic.
+    let coeffs = [1.0 / 24.0, 1.0 / 6.0, 0.5, 1.0, 1.0];
+    let (mut pr, mut pi) = (0.0, 0.0);
+    for c in coeffs {
+        let nr = pr * re - pi * im + c;
+        let ni = pr * im + pi * re;
+        pr = nr;
+        pi = ni;
+    }
+    (pr * pr + pi * pi).sqrt()
+}
+
+/// Where the ray at angle `theta` (measured from the positive real axis)
+/// leaves RK4's stability region (0 if it starts outside: right half-plane).
+pub(crate) fn rk4_radius(theta: f64) -> f64 {
+    let (c, s) = (theta.cos(), theta.sin());
+    if c > 1e-12 {
+        return 0.0;
+    }
+    // A hair above 1 so that round-off on the imaginary axis (|R| = 1 - y^6/72 + ...)
+    // does not count as growth.
+    let unstable = |r: f64| rk4_amplification(r * c, r * s) > 1.0 + 1e-13;
+    // March out to the first unstable radius, then bisect.
+    let mut lo = 0.0;
+    let mut hi = 0.01;
+    while !unstable(hi) {
+        lo = hi;
+        hi += 0.01;
+        if hi > 4.0 {
+            return hi;
+        }
+    }
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if unstable(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    lo
+}

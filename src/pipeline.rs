@@ -1,0 +1,156 @@
+//! Streaming composition: raw road → envelope → rigid-ring model.
+//!
+//! [`RoadSimulation`] takes raw road heights one at a time, filters them with
+//! an envelope model's streaming form ([`envsim_envelope::Stream`], fixed
+//! latency, O(window) memory) and drives the tyre model
+//! ([`envsim_ringmodel::Simulator`]) with the effective road as it comes out.
+//! Memory is O(window) whatever the length of the road; each row carries the
+//! `x` it was pushed with.
+//!
+//! ```
+//! use envsim::envelope::{CamParams, Envelope, Model};
+//! use envsim::pipeline::RoadSimulation;
+//! use envsim::ringmodel::{Integrator, SimOptions, TyreParams};
+//!
+//! let dx = 0.001;
+//! let env = Envelope::new(Model::Dec(CamParams::tno(4000.0)), dx).unwrap();
+//! let opts = SimOptions::new(dx, 10.0).with_integrator(Integrator::Implicit);
+//! let mut run = RoadSimulation::new(&env, &TyreParams::tno_205_60_r15(), &opts).unwrap();
+//! let mut rows = Vec::new();
+//! for i in 0..3000 {
+//!     let x = i as f64 * dx;
+//!     let z = if (1.0..1.02).contains(&x) { 0.01 } else { 0.0 }; // a 20 mm long, 10 mm high cleat
+//!     rows.extend(run.push(x, z).unwrap());
+//! }
+//! rows.extend(run.finish().unwrap());
+//! assert_eq!(rows.len(), 3000);
+//! assert_eq!(rows[0].fz, 4000.0);
+//! ```
+
+use std::collections::VecDeque;
+
+use envsim_envelope::{Envelope, Stream};
+use envsim_ringmodel::{Model, Output, Row, SimOptions, Simulator, TyreParams};
+
+/// Errors of the composed pipeline: an envelope or a tyre-model error.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// From the envelope filter.
+    #[error(transparent)]
+    Envelope(#[from] envsim_envelope::Error),
+    /// From the tyre model.
+    #[error(transparent)]
+    Ring(#[from] envsim_ringmodel::Error),
+    /// The envelope and the simulation were built for different spacings.
+    #[error("the envelope's dx = {envelope} m differs from the simulation's dx = {simulation} m")]
+    DxMismatch {
+        /// The envelope's spacing, m.
+        envelope: f64,
+        /// The simulation's spacing, m.
+        simulation: f64,
+    },
+    /// Fewer than two road samples.
+    #[error("the road has {len} samples; at least 2 are needed")]
+    TooShort {
+        /// Number of samples.
+        len: usize,
+    },
+}
+
+/// Raw road in, tyre response out, streaming (see the module docs).
+#[derive(Debug, Clone)]
+pub struct RoadSimulation {
+    stream: Stream,
+    sim: Simulator,
+    xs: VecDeque<f64>,
+}
+
+impl RoadSimulation {
+    /// Builds the pipeline. `opts.dx` must equal the envelope's `dx`.
+    pub fn new(envelope: &Envelope, params: &TyreParams, opts: &SimOptions) -> Result<Self, Error> {
+        if envelope.dx() != opts.dx {
+            return Err(Error::DxMismatch {
+                envelope: envelope.dx(),
+                simulation: opts.dx,
+            });
+        }
+        let model = Model::new(params)?;
+        Ok(RoadSimulation {
+            stream: envelope.stream(),
+            sim: Simulator::new(model, opts)?,
+            xs: VecDeque::with_capacity(envelope.latency() + 2),
+        })
+    }
+
+    /// The tyre-model runner (model, step, state).
+    pub fn simulator(&self) -> &Simulator {
+        &self.sim
+    }
+
+    /// Pushes the raw road height `z` at position `x`; returns the row of the
+    /// sample the envelope releases (the envelope's latency behind), if any.
+    pub fn push(&mut self, x: f64, z: f64) -> Result<Option<Row>, Error> {
+        let out = self.stream.push(z)?;
+        self.xs.push_back(x);
+        match out {
+            Some((w, beta)) => Ok(Some(self.drive(w, beta)?)),
+            None => Ok(None),
+        }
+    }
+
+    fn drive(&mut self, w: f64, beta: f64) -> Result<Row, Error> {
+        let mut row = self.sim.push(envsim_ringmodel::RoadSample { w, beta })?;
+        if let Some(x) = self.xs.pop_front() {
+            row.x = x;
+        }
+        Ok(row)
+    }
+
+    /// Ends the road: the rows of the samples still inside the envelope's window.
+    pub fn finish(&mut self) -> Result<Vec<Row>, Error> {
+        let rest = self.stream.finish();
+        let mut rows = Vec::with_capacity(rest.len());
+        for (w, beta) in rest {
+            rows.push(self.drive(w, beta)?);
+        }
+        Ok(rows)
+    }
+}
+
+/// Whole-run convenience: filters the raw road `z` (spacing `opts.dx`,
+/// `x = opts.x0 + i dx`) with `envelope` and simulates; columns as
+/// [`envsim_ringmodel::simulate`].
+pub fn simulate_road(
+    z: &[f64],
+    envelope: &Envelope,
+    params: &TyreParams,
+    opts: &SimOptions,
+) -> Result<Output, Error> {
+    if z.len() < 2 {
+        return Err(Error::TooShort { len: z.len() });
+    }
+    let mut run = RoadSimulation::new(envelope, params, opts)?;
+    let n = params.masses.len();
+    let names = run.sim.model().column_names();
+    let mut columns: Vec<Vec<f64>> = (0..names.len())
+        .map(|_| Vec::with_capacity(z.len()))
+        .collect();
+    let mut buf = Vec::with_capacity(names.len());
+    let mut put = |row: &Row, columns: &mut Vec<Vec<f64>>| {
+        buf.clear();
+        row.write_values(n, &mut buf);
+        for (c, v) in columns.iter_mut().zip(&buf) {
+            c.push(*v);
+        }
+    };
+    for (i, &zi) in z.iter().enumerate() {
+        if let Some(row) = run.push(opts.x0 + i as f64 * opts.dx, zi)? {
+            put(&row, &mut columns);
+        }
+    }
+    for row in run.finish()? {
+        put(&row, &mut columns);
+    }
+    Ok(Output { names, columns })
+}
