@@ -131,65 +131,131 @@ impl Dilator {
 
     /// First `p` in `[lo, hi]` where site `q` is strictly above site `b`,
     /// `hi + 1` if none (or `lo` if the range is empty).
+    ///
+    /// The predicate "q's sum > b's sum" is monotone on the overlap, so any
+    /// search finds the exact breakpoint; the closed form (circle) or an
+    /// interpolation on the table differences (super-ellipse) only makes the
+    /// first probe land next to it.
     #[inline]
     fn crossing(&self, b: Site, q: usize, zq: f64, lo: usize, hi: usize) -> usize {
         if lo > hi {
             return lo;
         }
         let g = self.kernel.table();
-        let beats = |p: usize| zq + g[p.abs_diff(q)] > b.z + g[p.abs_diff(b.k)];
-        let end = hi + 1;
-        let (mut a, mut c) = (lo, end);
+        // d(p) > 0 exactly when q's sum is above b's (the sign of a rounded
+        // difference of two doubles is exact).
+        let d = |p: usize| (zq + g[p.abs_diff(q)]) - (b.z + g[p.abs_diff(b.k)]);
+        let d_lo = d(lo);
+        if d_lo > 0.0 {
+            return lo;
+        }
+        if lo == hi {
+            return hi + 1;
+        }
         if let Some((r, inv_dx)) = self.circle {
-            let guess = {
-                let dk = (q - b.k) as f64;
-                let dh = (zq - b.z) * inv_dx;
-                let d2 = dk * dk + dh * dh;
-                let x = if d2 >= 4.0 * r * r {
-                    if dh > 0.0 { lo as f64 } else { end as f64 }
+            let dk = (q - b.k) as f64;
+            let dh = (zq - b.z) * inv_dx;
+            let d2 = dk * dk + dh * dh;
+            let x = b.k as f64 + 0.5 * dk - dh * (r * r / d2 - 0.25).max(0.0).sqrt();
+            // First integer at or right of x, inside (lo, hi + 1].
+            let guess = if x.is_finite() && x > lo as f64 {
+                if x >= hi as f64 {
+                    hi
                 } else {
-                    let t = (r * r - 0.25 * d2).sqrt();
-                    b.k as f64 + 0.5 * dk - t * dh / d2.sqrt()
-                };
-                if x.is_finite() {
-                    x.ceil().clamp(lo as f64, end as f64) as usize
-                } else {
-                    lo + (end - lo) / 2
+                    let t = x as usize;
+                    if (t as f64) < x { t + 1 } else { t }
                 }
+            } else {
+                lo + 1
             };
-            // Bracket the answer in [a, c] by galloping from the guess.
-            if guess < end && beats(guess) {
-                c = guess;
-                a = lo;
-                let mut step = 1;
-                while c > lo {
-                    let m = c.saturating_sub(step).max(lo);
-                    if beats(m) {
-                        c = m;
-                        step *= 2;
+            return Self::gallop(&d, lo, hi, guess);
+        }
+        let d_hi = d(hi);
+        if d_hi <= 0.0 {
+            return hi + 1;
+        }
+        // Answer in (a, c]: d(a) <= 0 < d(c). Interpolate (regula falsi on the
+        // integer grid), bisecting when a step gains less than half.
+        let (mut a, mut fa, mut c, mut fc) = (lo, d_lo, hi, d_hi);
+        let mut bisect = false;
+        while c - a > 1 {
+            let m = if bisect {
+                a + (c - a) / 2
+            } else {
+                let t = fa / (fa - fc);
+                let m = a + ((c - a) as f64 * t) as usize;
+                m.clamp(a + 1, c - 1)
+            };
+            let width = c - a;
+            let fm = d(m);
+            if fm > 0.0 {
+                c = m;
+                fc = fm;
+                // Often the answer is m itself: one probe to the left.
+                if c - a > 1 {
+                    let f1 = d(c - 1);
+                    if f1 > 0.0 {
+                        c -= 1;
+                        fc = f1;
                     } else {
-                        a = m + 1;
-                        break;
+                        return c;
                     }
                 }
             } else {
-                a = if guess < end { guess + 1 } else { end };
-                c = end;
-                let mut step = 1;
-                while a < end {
-                    let m = (a + step - 1).min(hi);
-                    if beats(m) {
-                        c = m;
-                        break;
+                a = m;
+                fa = fm;
+                if c - a > 1 {
+                    let f1 = d(a + 1);
+                    if f1 > 0.0 {
+                        return a + 1;
                     }
-                    a = m + 1;
-                    step *= 2;
+                    a += 1;
+                    fa = f1;
                 }
+            }
+            bisect = 2 * (c - a) > width;
+        }
+        c
+    }
+
+    /// Exact search of the breakpoint in `(lo, hi + 1]` (with `d(lo) <= 0`),
+    /// starting at `guess` and galloping to bracket it.
+    #[inline]
+    fn gallop(d: &impl Fn(usize) -> f64, lo: usize, hi: usize, guess: usize) -> usize {
+        let end = hi + 1;
+        // Bracket: answer in [a, c], d(a - 1) <= 0, d(c) > 0 or c == end.
+        let (mut a, mut c);
+        if d(guess) > 0.0 {
+            c = guess;
+            a = lo + 1;
+            let mut step = 1;
+            while c > a {
+                let m = c.saturating_sub(step).max(lo);
+                if d(m) > 0.0 {
+                    c = m;
+                    step *= 2;
+                } else {
+                    a = m + 1;
+                    break;
+                }
+            }
+        } else {
+            a = guess + 1;
+            c = end;
+            let mut step = 1;
+            while a < end {
+                let m = (a + step - 1).min(hi);
+                if d(m) > 0.0 {
+                    c = m;
+                    break;
+                }
+                a = m + 1;
+                step *= 2;
             }
         }
         while a < c {
             let m = a + (c - a) / 2;
-            if beats(m) {
+            if d(m) > 0.0 {
                 c = m;
             } else {
                 a = m + 1;

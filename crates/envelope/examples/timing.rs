@@ -1,0 +1,45 @@
+//! Rough single-run timing of the filters (ns per sample), for development:
+//! `cargo run --release -p envsim-envelope --example timing -- [N] [DX]`.
+use std::time::Instant;
+
+use envsim_envelope::{CamParams, Envelope, Model, R0};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let n: usize = args
+        .get(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1_000_000);
+    let dx: f64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(0.001);
+    let mut s: u64 = 0x9E37_79B9_7F4A_7C15;
+    let z: Vec<f64> = (0..n)
+        .map(|i| {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            let x = i as f64 * dx;
+            let jitter = (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+            0.01 * (x * 2.1).sin() + 0.004 * (x * 13.7).sin() + 0.001 * jitter
+        })
+        .collect();
+    for model in [
+        Model::Scp,
+        Model::Rwf { radius: R0 },
+        Model::Dec(CamParams::tno(4000.0)),
+    ] {
+        let env = Envelope::new(model.clone(), dx).unwrap();
+        let mut best = f64::INFINITY;
+        for _ in 0..3 {
+            let t = Instant::now();
+            let out = env.apply(&z).unwrap();
+            std::hint::black_box(&out);
+            best = best.min(t.elapsed().as_secs_f64());
+        }
+        println!(
+            "{:4} W={:5} {:8.1} ns/sample",
+            model.name(),
+            env.half_width(),
+            best / n as f64 * 1e9
+        );
+    }
+}
