@@ -1,10 +1,243 @@
-//! `envsim` subcommands of this module (being built: see its issue).
+//! `envsim road iso8608|step|cleat|sine|ramp|pothole`: write a road profile as
+//! `x,z` CSV. Glue only: the profiles come from `envsim::road`.
 
-/// Arguments (being built).
+use anyhow::Result;
+use envsim::road::{
+    Iso8608Params, IsoClass, Obstacle, ObstacleParams, Profile, Roughness, iso8608, obstacle,
+};
+
+use crate::UsageError;
+use crate::io::CsvOut;
+
+const ROAD_EXAMPLES: &str = "\
+Examples:
+  envsim road iso8608 --class D --length 200 --dx 0.005 --seed 1 -o road-d.csv
+  envsim road iso8608 --gd-n0 300e-6 --waviness 2.5 --length 1000 --dx 0.05 --seed 7
+  envsim road cleat --height 0.01 --length 0.02 --dx 0.001 --lead-in 2
+  envsim road step --height -0.02 --dx 0.001
+  envsim road sine --amplitude 0.01 --wavelength 0.5 --cycles 3
+  envsim road iso8608 --class B --length 100 --dx 0.01 --seed 1 \\
+    | envsim filter - --model dec | envsim simulate - --model dec --speed 20 \\
+    | envsim psd - --column fz
+
+Output: x,z (m), x from 0 in steps of dx. ISO 8608: Gd(n) = Gd(n0) (n/n0)^-w,
+n0 = 0.1 cycles/m, classes A..H at their geometric means (16, 64, ... 262144 x
+1e-6 m^3), harmonics n_k = k/L in [n-min, n-max] (capped below Nyquist 1/(2dx)),
+amplitudes sqrt(2 Gd(n_k)/L), phases from ChaCha20 seeded with --seed; the road
+is L-periodic and its last row (x = L) repeats the first. Obstacles start at
+x = lead-in; a sample on a vertical face takes the upper height.";
+
+/// Arguments of `envsim road`.
 #[derive(Debug, clap::Args)]
-pub struct RoadArgs {}
+#[command(after_long_help = ROAD_EXAMPLES)]
+pub struct RoadArgs {
+    /// Which road.
+    #[command(subcommand)]
+    pub kind: RoadKind,
+}
 
-/// Not built yet: this subcommand belongs to an open issue.
-pub fn run_road(_args: RoadArgs) -> anyhow::Result<()> {
-    anyhow::bail!("this subcommand is not built yet")
+/// Options shared by the obstacles.
+#[derive(Debug, clap::Args)]
+pub struct ObstacleCommon {
+    /// Sample spacing, m.
+    #[arg(long, default_value_t = 0.001)]
+    pub dx: f64,
+    /// Flat road before the obstacle, m.
+    #[arg(long, default_value_t = 1.0)]
+    pub lead_in: f64,
+    /// Flat road after the obstacle, m.
+    #[arg(long, default_value_t = 1.0)]
+    pub lead_out: f64,
+    /// Output CSV (default: standard output).
+    #[arg(long, short = 'o')]
+    pub output: Option<String>,
+}
+
+/// The road kinds.
+#[derive(Debug, clap::Subcommand)]
+pub enum RoadKind {
+    /// ISO 8608 random road (class A..H or any Gd(n0)).
+    Iso8608 {
+        /// ISO class A..H (at its geometric mean Gd(n0)).
+        #[arg(
+            long = "class",
+            required_unless_present = "gd_n0",
+            conflicts_with = "gd_n0"
+        )]
+        class: Option<String>,
+        /// Any Gd(n0) in m^3 instead of a class (e.g. 300e-6).
+        #[arg(long)]
+        gd_n0: Option<f64>,
+        /// Waviness w (ISO: 2).
+        #[arg(long, default_value_t = 2.0)]
+        waviness: f64,
+        /// Road length, m (rounded to a whole number of dx).
+        #[arg(long)]
+        length: f64,
+        /// Sample spacing, m.
+        #[arg(long)]
+        dx: f64,
+        /// Seed of the phase generator (the same seed gives the same road).
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Lowest spatial frequency, cycles/m.
+        #[arg(long, default_value_t = iso8608::N_MIN_DEFAULT)]
+        n_min: f64,
+        /// Highest spatial frequency, cycles/m (capped below Nyquist).
+        #[arg(long, default_value_t = iso8608::N_MAX_DEFAULT)]
+        n_max: f64,
+        /// Output CSV (default: standard output).
+        #[arg(long, short = 'o')]
+        output: Option<String>,
+    },
+    /// A step up (positive height) or down (negative) at x = lead-in.
+    Step {
+        /// Signed height change, m.
+        #[arg(long, allow_hyphen_values = true)]
+        height: f64,
+        #[command(flatten)]
+        common: ObstacleCommon,
+    },
+    /// A rectangular cleat.
+    Cleat {
+        /// Height, m.
+        #[arg(long, allow_hyphen_values = true)]
+        height: f64,
+        /// Length along the road, m.
+        #[arg(long)]
+        length: f64,
+        #[command(flatten)]
+        common: ObstacleCommon,
+    },
+    /// A sine wave of whole or half cycles (a half cycle is a bump).
+    Sine {
+        /// Amplitude, m (negative: dip first).
+        #[arg(long, allow_hyphen_values = true)]
+        amplitude: f64,
+        /// Wavelength, m.
+        #[arg(long)]
+        wavelength: f64,
+        /// Number of cycles, a multiple of 0.5.
+        #[arg(long, default_value_t = 1.0)]
+        cycles: f64,
+        #[command(flatten)]
+        common: ObstacleCommon,
+    },
+    /// A linear ramp to a plateau.
+    Ramp {
+        /// Signed height gained over the ramp, m.
+        #[arg(long, allow_hyphen_values = true)]
+        height: f64,
+        /// Horizontal length of the ramp, m.
+        #[arg(long)]
+        length: f64,
+        #[command(flatten)]
+        common: ObstacleCommon,
+    },
+    /// A rectangular pothole.
+    Pothole {
+        /// Depth, m (positive).
+        #[arg(long, allow_hyphen_values = true)]
+        depth: f64,
+        /// Length along the road, m.
+        #[arg(long)]
+        length: f64,
+        #[command(flatten)]
+        common: ObstacleCommon,
+    },
+}
+
+/// A road-parameter error is a usage error (exit 2): the values came from flags.
+fn usage_err(what: &str, e: envsim::road::Error) -> anyhow::Error {
+    UsageError(format!("road {what}: {e}")).into()
+}
+
+fn write(profile: &Profile, output: Option<&str>) -> Result<()> {
+    let mut out = CsvOut::create(output, &["x", "z"])?;
+    for (i, z) in profile.z.iter().enumerate() {
+        out.row(&[profile.x(i), *z])?;
+    }
+    out.finish()
+}
+
+fn obstacle_road(what: &str, obstacle: Obstacle, c: &ObstacleCommon) -> Result<()> {
+    let p = ObstacleParams {
+        obstacle,
+        dx: c.dx,
+        lead_in: c.lead_in,
+        lead_out: c.lead_out,
+    };
+    let profile = obstacle::generate(&p).map_err(|e| usage_err(what, e))?;
+    write(&profile, c.output.as_deref())
+}
+
+/// Runs `envsim road`.
+pub fn run_road(args: RoadArgs) -> Result<()> {
+    match args.kind {
+        RoadKind::Iso8608 {
+            class,
+            gd_n0,
+            waviness,
+            length,
+            dx,
+            seed,
+            n_min,
+            n_max,
+            output,
+        } => {
+            let roughness = match (class, gd_n0) {
+                (Some(c), _) => Roughness::Class(
+                    c.parse::<IsoClass>()
+                        .map_err(|e| usage_err("iso8608 --class", e))?,
+                ),
+                (None, Some(g)) => Roughness::GdN0(g),
+                (None, None) => {
+                    return Err(UsageError("road iso8608: give --class or --gd-n0".into()).into());
+                }
+            };
+            let p = Iso8608Params {
+                roughness,
+                waviness,
+                length,
+                dx,
+                seed,
+                n_min,
+                n_max,
+            };
+            let profile = iso8608::generate(&p).map_err(|e| usage_err("iso8608", e))?;
+            write(&profile, output.as_deref())
+        }
+        RoadKind::Step { height, common } => {
+            obstacle_road("step", Obstacle::Step { height }, &common)
+        }
+        RoadKind::Cleat {
+            height,
+            length,
+            common,
+        } => obstacle_road("cleat", Obstacle::Cleat { height, length }, &common),
+        RoadKind::Sine {
+            amplitude,
+            wavelength,
+            cycles,
+            common,
+        } => obstacle_road(
+            "sine",
+            Obstacle::Sine {
+                amplitude,
+                wavelength,
+                cycles,
+            },
+            &common,
+        ),
+        RoadKind::Ramp {
+            height,
+            length,
+            common,
+        } => obstacle_road("ramp", Obstacle::Ramp { height, length }, &common),
+        RoadKind::Pothole {
+            depth,
+            length,
+            common,
+        } => obstacle_road("pothole", Obstacle::Pothole { depth, length }, &common),
+    }
 }

@@ -1,19 +1,291 @@
-//! `envsim` subcommands of this module (being built: see its issue).
+//! `envsim psd` (Welch PSD of a CSV column, streamed) and `envsim classify`
+//! (ISO 8608 class of a road profile). Glue only: the numerics are in
+//! `envsim::spectral` and `envsim::road`.
 
-/// Arguments (being built).
+use std::io::Write;
+
+use anyhow::{Context, Result, bail};
+use envsim::road::{ClassifyConfig, IsoClass, classify_with};
+use envsim::spectral::{Detrend, Scaling, Welch, WelchConfig, Window};
+
+use crate::UsageError;
+use crate::io::{ColumnReader, CsvOut, ProfileOptions, ProfileReader};
+
+const PSD_EXAMPLES: &str = "\
+Examples:
+  envsim simulate road.csv --model dec --speed 20 | envsim psd - --column fz
+  envsim psd sim.csv --column fz --fs 2000 --nperseg 4096 -o fz-psd.csv
+  envsim road iso8608 --class D --length 1000 --dx 0.05 --seed 1 | envsim psd - --column z --spatial --nperseg 2048
+
+The sampling rate: --fs HZ for a signal without a time column; --spatial for a
+road profile (fs = 1/dx from the x column, frequencies in cycles/m, PSD in m^3);
+neither: fs = 1/dt from the uniformly spaced time column 't' (--t-col to name it).
+Output: f,psd (one-sided, density m^2/Hz-style units or, with --scaling spectrum,
+power per bin). The input is streamed: memory stays O(nperseg).";
+
+/// Arguments of `envsim psd`.
 #[derive(Debug, clap::Args)]
-pub struct PsdArgs {}
-
-/// Not built yet: this subcommand belongs to an open issue.
-pub fn run_psd(_args: PsdArgs) -> anyhow::Result<()> {
-    anyhow::bail!("this subcommand is not built yet")
+#[command(after_long_help = PSD_EXAMPLES)]
+pub struct PsdArgs {
+    /// Input CSV (`-` or nothing: standard input).
+    #[arg(default_value = "-")]
+    pub input: String,
+    /// The column to analyse (case-insensitive), e.g. `fz` or `z`.
+    #[arg(long, short = 'c')]
+    pub column: String,
+    /// Sampling rate in Hz (the input needs no time column).
+    #[arg(long, conflicts_with = "spatial")]
+    pub fs: Option<f64>,
+    /// Spatial PSD of a road profile: fs = 1/dx from the x column (cycles/m).
+    #[arg(long)]
+    pub spatial: bool,
+    /// Name of the x column for --spatial.
+    #[arg(long, default_value = "x")]
+    pub x_col: String,
+    /// Spacing for --spatial input without an x column, m.
+    #[arg(long)]
+    pub dx: Option<f64>,
+    /// Name of the time column used when neither --fs nor --spatial is given.
+    #[arg(long, default_value = "t")]
+    pub t_col: String,
+    /// Samples per segment.
+    #[arg(long, default_value_t = 256)]
+    pub nperseg: usize,
+    /// Samples shared by consecutive segments (default nperseg/2).
+    #[arg(long)]
+    pub noverlap: Option<usize>,
+    /// FFT length, >= nperseg (zero padding; default nperseg).
+    #[arg(long)]
+    pub nfft: Option<usize>,
+    /// Window: hann (periodic), hamming, blackman, boxcar.
+    #[arg(long, default_value = "hann")]
+    pub window: String,
+    /// Detrend of each segment: none, constant, linear.
+    #[arg(long, default_value = "constant")]
+    pub detrend: String,
+    /// Scaling: density (units^2/Hz) or spectrum (units^2).
+    #[arg(long, default_value = "density")]
+    pub scaling: String,
+    /// Output CSV (default: standard output).
+    #[arg(long, short = 'o')]
+    pub output: Option<String>,
 }
 
-/// Arguments (being built).
-#[derive(Debug, clap::Args)]
-pub struct ClassifyArgs {}
+fn usage<T, E: std::fmt::Display>(r: std::result::Result<T, E>, flag: &str) -> Result<T> {
+    r.map_err(|e| UsageError(format!("{flag}: {e}")).into())
+}
 
-/// Not built yet: this subcommand belongs to an open issue.
-pub fn run_classify(_args: ClassifyArgs) -> anyhow::Result<()> {
-    anyhow::bail!("this subcommand is not built yet")
+/// The values of one column and where they come from.
+enum Source {
+    Column(ColumnReader),
+    Profile(ProfileReader),
+}
+
+impl Source {
+    fn next(&mut self) -> Result<Option<(u64, f64)>> {
+        match self {
+            Source::Column(c) => c.next_value(),
+            Source::Profile(p) => Ok(p.next_row()?.map(|r| (r.line, r.v[0]))),
+        }
+    }
+
+    fn name(&self) -> &str {
+        match self {
+            Source::Column(c) => c.name(),
+            Source::Profile(p) => p.name(),
+        }
+    }
+}
+
+/// Runs `envsim psd`.
+pub fn run_psd(args: PsdArgs) -> Result<()> {
+    let cfg = WelchConfig {
+        nperseg: args.nperseg,
+        noverlap: args.noverlap,
+        nfft: args.nfft,
+        window: usage(args.window.parse::<Window>(), "--window")?,
+        detrend: usage(args.detrend.parse::<Detrend>(), "--detrend")?,
+        scaling: usage(args.scaling.parse::<Scaling>(), "--scaling")?,
+    };
+    // Validate early so that bad options are usage errors before reading anything.
+    usage(Welch::new(args.fs.unwrap_or(1.0), &cfg), "psd options")?;
+    let (mut src, fs) = if let Some(fs) = args.fs {
+        (
+            Source::Column(ColumnReader::open(&args.input, &args.column)?),
+            fs,
+        )
+    } else {
+        let (x_col, dx, what) = if args.spatial {
+            (args.x_col.clone(), args.dx, "a road profile")
+        } else {
+            if args.dx.is_some() {
+                return Err(UsageError("--dx goes with --spatial".into()).into());
+            }
+            (args.t_col.clone(), None, "a time signal")
+        };
+        let opts = ProfileOptions {
+            x_col: Some(x_col.clone()),
+            value_cols: vec![args.column.clone()],
+            optional_cols: 0,
+            dx,
+            resample: None,
+        };
+        let reader = ProfileReader::open(&args.input, &opts).with_context(|| {
+            format!(
+                "reading {what} with its '{x_col}' column (give --fs HZ for a signal without a \
+                 time column, or --spatial for a road profile)"
+            )
+        })?;
+        let fs = 1.0 / reader.dx();
+        (Source::Profile(reader), fs)
+    };
+    let welch = usage(Welch::new(fs, &cfg), "sampling rate")?;
+    let mut stream = welch.stream();
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut first_line = None;
+    while let Some((line, v)) = src.next()? {
+        first_line.get_or_insert(line);
+        lo = lo.min(v);
+        hi = hi.max(v);
+        stream
+            .push(v)
+            .with_context(|| format!("{}:{line}: {}", src.name(), args.column))?;
+    }
+    let name = src.name().to_string();
+    let n = stream.samples();
+    if n < args.nperseg {
+        bail!(
+            "{name}: {n} values of '{}' are fewer than nperseg = {} (give --nperseg {} or less)",
+            args.column,
+            args.nperseg,
+            n.max(1)
+        );
+    }
+    if lo == hi {
+        bail!(
+            "{name}: column '{}' is constant (every value is {lo}): its PSD is zero, nothing to analyse",
+            args.column
+        );
+    }
+    let psd = stream.finish()?;
+    let mut out = CsvOut::create(args.output.as_deref(), &["f", "psd"])?;
+    for (f, p) in psd.freq.iter().zip(&psd.values) {
+        out.row(&[*f, *p])?;
+    }
+    out.finish()
+}
+
+const CLASSIFY_EXAMPLES: &str = "\
+Examples:
+  envsim road iso8608 --class D --length 1000 --dx 0.05 --seed 1 | envsim classify
+  envsim classify measured.csv --z-col height --json
+
+Method: Welch PSD (periodic Hann, half overlap, segments of the largest power of
+two not above N/8 samples) of the profile in cycles/m; least-squares fit of
+log Gd(n0) (n0 = 0.1 cycles/m) with the exponent fixed at 2 over the bins in
+0.011-2.83 cycles/m that the data covers; class by the ISO boundaries (half and
+twice the class means 16, 64, ... 262144 x 1e-6 m^3). Also a free fit of the
+waviness. The whole profile is held in memory (8 bytes per sample).";
+
+/// Arguments of `envsim classify`.
+#[derive(Debug, clap::Args)]
+#[command(after_long_help = CLASSIFY_EXAMPLES)]
+pub struct ClassifyArgs {
+    /// Input CSV road profile (`-` or nothing: standard input).
+    #[arg(default_value = "-")]
+    pub input: String,
+    /// Name of the x column.
+    #[arg(long)]
+    pub x_col: Option<String>,
+    /// Name of the height column.
+    #[arg(long)]
+    pub z_col: Option<String>,
+    /// Spacing for input without an x column, m.
+    #[arg(long)]
+    pub dx: Option<f64>,
+    /// Resample a non-uniform profile onto this spacing first, m.
+    #[arg(long)]
+    pub resample: Option<f64>,
+    /// Welch segment length in samples (default: automatic).
+    #[arg(long)]
+    pub nperseg: Option<usize>,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `envsim classify`.
+pub fn run_classify(args: ClassifyArgs) -> Result<()> {
+    let opts = ProfileOptions::road(args.x_col, args.z_col, args.dx, args.resample);
+    let mut reader = ProfileReader::open(&args.input, &opts)?;
+    let mut z = Vec::new();
+    while let Some(row) = reader.next_row()? {
+        z.push(row.v[0]);
+    }
+    let dx = reader.dx();
+    let name = reader.name().to_string();
+    if let Some(0) = args.nperseg {
+        return Err(UsageError("--nperseg must be at least 1".into()).into());
+    }
+    let cfg = ClassifyConfig {
+        nperseg: args.nperseg,
+        ..ClassifyConfig::default()
+    };
+    let c = classify_with(&z, dx, &cfg).with_context(|| format!("{name}: cannot classify"))?;
+    let cls: IsoClass = c.class;
+    let mut out = std::io::stdout().lock();
+    if args.json {
+        let v = serde_json::json!({
+            "class": cls.to_string(),
+            "gd_n0": c.gd_n0,
+            "gd_n0_unit": "m^3",
+            "class_mean_gd_n0": cls.gd_n0(),
+            "class_range": [cls.lower_bound(), if cls.upper_bound().is_finite() { serde_json::json!(cls.upper_bound()) } else { serde_json::Value::Null }],
+            "rms": c.rms,
+            "band_rms": c.band_rms,
+            "band": [c.n_lo, c.n_hi],
+            "bins": c.n_bins,
+            "nperseg": c.nperseg,
+            "dx": dx,
+            "samples": z.len(),
+            "free_fit": {"gd_n0": c.free_gd_n0, "waviness": c.free_waviness},
+        });
+        writeln!(out, "{}", serde_json::to_string_pretty(&v)?)?;
+    } else {
+        let upper = if cls.upper_bound().is_finite() {
+            format!("{:.0}", cls.upper_bound() * 1e6)
+        } else {
+            "inf".to_string()
+        };
+        writeln!(out, "class: {cls}")?;
+        writeln!(
+            out,
+            "gd_n0: {:.6e} m^3 ({:.1} x 1e-6; class {cls}: mean {:.0}, range {:.0} to {upper})",
+            c.gd_n0,
+            c.gd_n0 * 1e6,
+            cls.gd_n0() * 1e6,
+            cls.lower_bound() * 1e6
+        )?;
+        writeln!(out, "rms: {:.6e} m (profile, mean removed)", c.rms)?;
+        writeln!(
+            out,
+            "band_rms: {:.6e} m (PSD integrated over the band)",
+            c.band_rms
+        )?;
+        writeln!(
+            out,
+            "band: {:.6} to {:.6} cycles/m ({} bins, Welch nperseg {} = {} m)",
+            c.n_lo,
+            c.n_hi,
+            c.n_bins,
+            c.nperseg,
+            c.nperseg as f64 * dx
+        )?;
+        writeln!(
+            out,
+            "free_fit: gd_n0 {:.6e} m^3, waviness {:.4}",
+            c.free_gd_n0, c.free_waviness
+        )?;
+    }
+    Ok(())
 }

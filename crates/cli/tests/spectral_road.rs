@@ -1,0 +1,454 @@
+//! `envsim road`, `envsim psd`, `envsim classify`: the real binary, checked
+//! against the library (bit for bit through the shortest round-trip CSV) and
+//! against analytic values.
+
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+use envsim::road::{Iso8608Params, IsoClass, iso8608};
+use envsim::spectral::{Welch, WelchConfig};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_envsim"))
+}
+
+fn run(args: &[&str], stdin: Option<&[u8]>) -> Output {
+    let mut cmd = bin();
+    cmd.args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    let mut child = cmd.spawn().expect("envsim runs");
+    {
+        let mut si = child.stdin.take().unwrap();
+        if let Some(data) = stdin {
+            si.write_all(data).unwrap();
+        }
+    }
+    child.wait_with_output().unwrap()
+}
+
+fn ok(args: &[&str], stdin: Option<&[u8]>) -> String {
+    let out = run(args, stdin);
+    assert!(
+        out.status.success(),
+        "envsim {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn fails(args: &[&str], stdin: Option<&[u8]>, code: i32, needle: &str) {
+    let out = run(args, stdin);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(code), "envsim {args:?}: {err}");
+    assert!(
+        err.contains(needle),
+        "envsim {args:?}: {err:?} lacks {needle:?}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+fn parse(csv: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+fn tmp(name: &str, text: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("envsim-spectral-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_string_lossy().into_owned()
+}
+
+#[test]
+fn road_iso8608_equals_the_library_and_is_deterministic() {
+    let args = [
+        "road", "iso8608", "--class", "C", "--length", "50", "--dx", "0.01", "--seed", "3",
+    ];
+    let out = ok(&args, None);
+    assert_eq!(out, ok(&args, None));
+    let (h, rows) = parse(&out);
+    assert_eq!(h, ["x", "z"]);
+    let lib = iso8608::generate(&Iso8608Params::class(IsoClass::C, 50.0, 0.01, 3)).unwrap();
+    assert_eq!(rows.len(), lib.z.len());
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(r[0], i as f64 * 0.01);
+        assert_eq!(r[1], lib.z[i], "row {i}");
+    }
+    let other = ok(
+        &[
+            "road", "iso8608", "--class", "C", "--length", "50", "--dx", "0.01", "--seed", "4",
+        ],
+        None,
+    );
+    assert_ne!(out, other);
+    // Any Gd(n0) and waviness.
+    let g = ok(
+        &[
+            "road",
+            "iso8608",
+            "--gd-n0",
+            "300e-6",
+            "--waviness",
+            "2.5",
+            "--length",
+            "20",
+            "--dx",
+            "0.05",
+            "--n-min",
+            "0.1",
+            "--n-max",
+            "5",
+        ],
+        None,
+    );
+    assert_eq!(parse(&g).1.len(), 401);
+}
+
+#[test]
+fn road_obstacles_have_exact_edges() {
+    let (_, c) = parse(&ok(
+        &[
+            "road",
+            "cleat",
+            "--height",
+            "0.01",
+            "--length",
+            "0.005",
+            "--dx",
+            "0.001",
+            "--lead-in",
+            "0.003",
+            "--lead-out",
+            "0.002",
+        ],
+        None,
+    ));
+    let z: Vec<f64> = c.iter().map(|r| r[1]).collect();
+    assert_eq!(
+        z,
+        [0.0, 0.0, 0.0, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.0, 0.0]
+    );
+    let (_, s) = parse(&ok(
+        &[
+            "road",
+            "step",
+            "--height",
+            "-0.02",
+            "--dx",
+            "0.5",
+            "--lead-in",
+            "1",
+            "--lead-out",
+            "1",
+        ],
+        None,
+    ));
+    let z: Vec<f64> = s.iter().map(|r| r[1]).collect();
+    assert_eq!(z, [0.0, 0.0, 0.0, -0.02, -0.02]);
+    let (_, p) = parse(&ok(
+        &[
+            "road",
+            "pothole",
+            "--depth",
+            "0.05",
+            "--length",
+            "0.3",
+            "--dx",
+            "0.1",
+            "--lead-in",
+            "0.2",
+            "--lead-out",
+            "0.2",
+        ],
+        None,
+    ));
+    let z: Vec<f64> = p.iter().map(|r| r[1]).collect();
+    assert_eq!(z, [0.0, 0.0, 0.0, -0.05, -0.05, 0.0, 0.0, 0.0]);
+    let (_, r) = parse(&ok(
+        &[
+            "road",
+            "ramp",
+            "--height",
+            "0.1",
+            "--length",
+            "0.4",
+            "--dx",
+            "0.1",
+            "--lead-in",
+            "0.1",
+            "--lead-out",
+            "0.1",
+        ],
+        None,
+    ));
+    let z: Vec<f64> = r.iter().map(|r| r[1]).collect();
+    assert_eq!(z.len(), 7);
+    for (i, want) in [0.0, 0.0, 0.025, 0.05, 0.075, 0.1, 0.1].iter().enumerate() {
+        assert!((z[i] - want).abs() < 1e-15, "{z:?}");
+    }
+    let (_, s) = parse(&ok(
+        &[
+            "road",
+            "sine",
+            "--amplitude",
+            "0.01",
+            "--wavelength",
+            "0.4",
+            "--cycles",
+            "1",
+            "--dx",
+            "0.1",
+            "--lead-in",
+            "0",
+            "--lead-out",
+            "0",
+        ],
+        None,
+    ));
+    let z: Vec<f64> = s.iter().map(|r| r[1]).collect();
+    assert_eq!(z.len(), 5);
+    assert!(
+        (z[1] - 0.01).abs() < 1e-15 && (z[3] + 0.01).abs() < 1e-15 && z[0] == 0.0 && z[4] == 0.0
+    );
+}
+
+#[test]
+fn road_bad_parameters_are_usage_errors() {
+    fails(
+        &["road", "cleat", "--height", "-1", "--length", "1"],
+        None,
+        2,
+        "height",
+    );
+    fails(
+        &[
+            "road", "iso8608", "--class", "Q", "--length", "10", "--dx", "0.1",
+        ],
+        None,
+        2,
+        "unknown ISO 8608 class",
+    );
+    fails(
+        &[
+            "road", "iso8608", "--class", "A", "--length", "10", "--dx", "0",
+        ],
+        None,
+        2,
+        "dx",
+    );
+    fails(
+        &[
+            "road",
+            "sine",
+            "--amplitude",
+            "0.1",
+            "--wavelength",
+            "1",
+            "--cycles",
+            "0.7",
+        ],
+        None,
+        2,
+        "multiple of 0.5",
+    );
+}
+
+#[test]
+fn psd_of_a_column_equals_the_library_welch() {
+    // A 12.5 Hz sine plus a ramp, with extra columns around the one analysed.
+    let fs = 200.0;
+    let x: Vec<f64> = (0..3000)
+        .map(|i| {
+            let t = i as f64 / fs;
+            0.7 * (2.0 * std::f64::consts::PI * 12.5 * t).sin() + 0.1 * t
+        })
+        .collect();
+    let mut csv = String::from("# a comment\nt,a,fz\n");
+    for (i, v) in x.iter().enumerate() {
+        csv.push_str(&format!("{},{},{}\n", i as f64 / fs, 2 * i, v));
+    }
+    let path = tmp("sig.csv", &csv);
+    for extra in [
+        vec!["--fs", "200"],
+        vec![], // fs from the t column
+        vec![
+            "--fs",
+            "200",
+            "--window",
+            "blackman",
+            "--detrend",
+            "linear",
+            "--noverlap",
+            "100",
+            "--nfft",
+            "300",
+        ],
+        vec!["--fs", "200", "--scaling", "spectrum", "--window", "boxcar"],
+    ] {
+        let mut args = vec!["psd", path.as_str(), "--column", "FZ", "--nperseg", "200"];
+        args.extend(extra.iter().copied());
+        let out = ok(&args, None);
+        let (h, rows) = parse(&out);
+        assert_eq!(h, ["f", "psd"]);
+        let get = |flag: &str, def: &str| -> String {
+            extra
+                .iter()
+                .position(|a| *a == flag)
+                .map(|i| extra[i + 1].to_string())
+                .unwrap_or_else(|| def.to_string())
+        };
+        let cfg = WelchConfig {
+            nperseg: 200,
+            noverlap: get("--noverlap", "100").parse().ok(),
+            nfft: get("--nfft", "200").parse().ok(),
+            window: get("--window", "hann").parse().unwrap(),
+            detrend: get("--detrend", "constant").parse().unwrap(),
+            scaling: get("--scaling", "density").parse().unwrap(),
+        };
+        let want = Welch::new(fs, &cfg).unwrap().psd(&x).unwrap();
+        assert_eq!(rows.len(), want.freq.len());
+        for (k, r) in rows.iter().enumerate() {
+            // t = i/fs is read back, so fs = 1/dt may differ from 200 in the last bits.
+            assert!(
+                (r[0] - want.freq[k]).abs() <= 1e-9 * want.freq[k].max(1.0),
+                "{extra:?} {k}"
+            );
+            assert!(
+                (r[1] - want.values[k]).abs() <= 1e-9 * want.values[k].abs().max(1e-300),
+                "{extra:?} {k}"
+            );
+        }
+    }
+    // Streamed from stdin, same numbers as from the file.
+    assert_eq!(
+        ok(
+            &["psd", "-", "--column", "fz", "--fs", "200"],
+            Some(csv.as_bytes())
+        ),
+        ok(&["psd", &path, "--column", "fz", "--fs", "200"], None)
+    );
+}
+
+#[test]
+fn road_to_spatial_psd_and_classify_pipeline() {
+    let road = ok(
+        &[
+            "road", "iso8608", "--class", "D", "--length", "1000", "--dx", "0.05", "--seed", "1",
+        ],
+        None,
+    );
+    let (_, rows) = parse(&ok(
+        &[
+            "psd",
+            "-",
+            "--column",
+            "z",
+            "--spatial",
+            "--nperseg",
+            "2048",
+        ],
+        Some(road.as_bytes()),
+    ));
+    // Frequencies in cycles/m: Nyquist 10, resolution 1/(2048 * 0.05).
+    assert!((rows.last().unwrap()[0] - 10.0).abs() < 1e-9);
+    assert!((rows[1][0] - 1.0 / 102.4).abs() < 1e-12);
+    // Mean PSD between 0.5 and 2 cycles/m against Gd(n) of class D.
+    let sel: Vec<&Vec<f64>> = rows.iter().filter(|r| r[0] >= 0.5 && r[0] <= 2.0).collect();
+    let est = sel.iter().map(|r| r[1]).sum::<f64>() / sel.len() as f64;
+    let want = sel
+        .iter()
+        .map(|r| 1024e-6 * (r[0] / 0.1).powi(-2))
+        .sum::<f64>()
+        / sel.len() as f64;
+    assert!((est / want - 1.0).abs() < 0.15, "{est} vs {want}");
+    let text = ok(&["classify"], Some(road.as_bytes()));
+    assert!(text.starts_with("class: D\n"), "{text}");
+    assert!(text.contains("gd_n0: ") && text.contains("band: ") && text.contains("free_fit:"));
+    let json: serde_json::Value =
+        serde_json::from_str(&ok(&["classify", "-", "--json"], Some(road.as_bytes()))).unwrap();
+    assert_eq!(json["class"], "D");
+    let g = json["gd_n0"].as_f64().unwrap();
+    assert!((g / 1024e-6 - 1.0).abs() < 0.3);
+    assert!(json["band"][0].as_f64().unwrap() >= 0.011);
+    assert!(json["band"][1].as_f64().unwrap() <= 2.83);
+}
+
+#[test]
+fn psd_and_classify_bad_input() {
+    let short = tmp("short.csv", "t,fz\n0,1\n0.1,2\n0.2,3\n");
+    fails(
+        &["psd", &short, "--column", "fz", "--nperseg", "8"],
+        None,
+        1,
+        "fewer than nperseg = 8",
+    );
+    let flat = tmp(
+        "flat.csv",
+        &("t,fz\n".to_string() + &(0..300).map(|i| format!("{},5\n", i)).collect::<String>()),
+    );
+    fails(&["psd", &flat, "--column", "fz"], None, 1, "constant");
+    fails(
+        &["psd", &flat, "--column", "nope", "--fs", "1"],
+        None,
+        1,
+        "no column named 'nope'",
+    );
+    fails(
+        &["psd", &flat, "--column", "fz", "--window", "kaiser"],
+        None,
+        2,
+        "unknown window",
+    );
+    fails(
+        &["psd", &flat, "--column", "fz", "--noverlap", "256"],
+        None,
+        2,
+        "noverlap",
+    );
+    fails(&["psd", &flat, "--column", "fz", "--fs=-3"], None, 2, "fs");
+    let gap = tmp("gap.csv", "t,fz\n0,1\n1,2\n2,3\n4,3\n5,1\n");
+    fails(
+        &["psd", &gap, "--column", "fz", "--nperseg", "2"],
+        None,
+        1,
+        "gap.csv:5: spacing is not uniform",
+    );
+    let nan = tmp("nan.csv", "t,fz\n0,1\n1,nan\n2,3\n");
+    fails(
+        &["psd", &nan, "--column", "fz", "--nperseg", "2"],
+        None,
+        1,
+        "nan.csv:3",
+    );
+    let notime = tmp("notime.csv", "fz\n1\n2\n3\n");
+    fails(
+        &["psd", &notime, "--column", "fz", "--nperseg", "2"],
+        None,
+        1,
+        "--fs",
+    );
+    // classify
+    fails(
+        &["classify", &tmp("tiny.csv", "x,z\n0,0\n1,1\n2,0\n")],
+        None,
+        1,
+        "too few to classify",
+    );
+    let flat_road = "x,z\n".to_string()
+        + &(0..2000)
+            .map(|i| format!("{},0.1\n", i as f64 * 0.05))
+            .collect::<String>();
+    fails(
+        &["classify", &tmp("flatroad.csv", &flat_road)],
+        None,
+        1,
+        "flat",
+    );
+}
