@@ -64,6 +64,7 @@ pub struct RoadSimulation {
     stream: Stream,
     sim: Simulator,
     xs: VecDeque<f64>,
+    slope: bool,
 }
 
 impl RoadSimulation {
@@ -80,7 +81,17 @@ impl RoadSimulation {
             stream: envelope.stream(),
             sim: Simulator::new(model, opts)?,
             xs: VecDeque::with_capacity(envelope.latency() + 2),
+            slope: true,
         })
+    }
+
+    /// Whether the tyre model sees the envelope's slope `beta` (default
+    /// `true`). With `false` it is driven with `beta = 0` (the linear case of
+    /// [`envsim_ringmodel::Integrator::Exact`]); rows still report the
+    /// envelope's `beta`.
+    pub fn with_slope(mut self, slope: bool) -> Self {
+        self.slope = slope;
+        self
     }
 
     /// The tyre-model runner (model, step, state).
@@ -100,7 +111,9 @@ impl RoadSimulation {
     }
 
     fn drive(&mut self, w: f64, beta: f64) -> Result<Row, Error> {
-        let mut row = self.sim.push(envsim_ringmodel::RoadSample { w, beta })?;
+        let b = if self.slope { beta } else { 0.0 };
+        let mut row = self.sim.push(envsim_ringmodel::RoadSample { w, beta: b })?;
+        row.beta = beta;
         if let Some(x) = self.xs.pop_front() {
             row.x = x;
         }
@@ -121,16 +134,20 @@ impl RoadSimulation {
 /// Whole-run convenience: filters the raw road `z` (spacing `opts.dx`,
 /// `x = opts.x0 + i dx`) with `envelope` and simulates; columns as
 /// [`envsim_ringmodel::simulate`].
+///
+/// With `slope = false` the model is driven with `beta = 0`
+/// ([`RoadSimulation::with_slope`]).
 pub fn simulate_road(
     z: &[f64],
     envelope: &Envelope,
     params: &TyreParams,
     opts: &SimOptions,
+    slope: bool,
 ) -> Result<Output, Error> {
     if z.len() < 2 {
         return Err(Error::TooShort { len: z.len() });
     }
-    let mut run = RoadSimulation::new(envelope, params, opts)?;
+    let mut run = RoadSimulation::new(envelope, params, opts)?.with_slope(slope);
     let n = params.masses.len();
     let names = run.sim.model().column_names();
     let mut columns: Vec<Vec<f64>> = (0..names.len())

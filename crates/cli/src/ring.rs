@@ -1,28 +1,458 @@
-//! `envsim` subcommands of this module (being built: see its issue).
+//! `envsim simulate`, `envsim modes`, `envsim params`: the rigid-ring tyre
+//! model. Glue only: flags and CSV in, [`envsim::pipeline`] /
+//! [`envsim::ringmodel`] do the numerics.
 
-/// Arguments (being built).
-#[derive(Debug, clap::Args)]
-pub struct SimulateArgs {}
+use anyhow::{Context, Result, bail};
 
-/// Not built yet: this subcommand belongs to an open issue.
-pub fn run_simulate(_args: SimulateArgs) -> anyhow::Result<()> {
-    anyhow::bail!("this subcommand is not built yet")
+use envsim::envelope::{CamParams, Envelope, Model as EnvModel, R0, TyreGeometry};
+use envsim::pipeline::RoadSimulation;
+use envsim::ringmodel::{
+    Integrator, Model, PRESETS, RoadSample, SimOptions, Simulator, TopKind, TyreParams,
+};
+
+use crate::UsageError;
+use crate::io::{CsvOut, ProfileOptions, ProfileReader};
+
+const SIMULATE_EXAMPLES: &str = "\
+Examples:
+  envsim simulate examples/data/road.csv --model dec --speed 20
+  envsim road cleat --height 0.02 --length 0.05 | envsim simulate - --model rwf --speed 10 --integrator implicit
+  envsim filter road.csv --model dec | envsim simulate - --speed 20 --preset quarter-car -o out.csv
+  envsim simulate road.csv --model scp --speed 30 --params mytyre.toml --dt 1e-5
+
+Input: a raw road (x,z columns; filtered on the fly with --model) or an
+effective road (a 'w' column and optionally 'beta', as `envsim filter` writes);
+the header decides. Output: t,x,w,beta,fz,f_axle, then z_<mass>,v_<mass>,a_<mass>
+per mass, one row per road sample. z_<mass> is the displacement from the static
+equilibrium at the initial road height (positive up); fz is the vertical contact
+force; f_axle the force in the top link (axle or suspension), compression positive.";
+
+/// The envelope model for a raw road.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum EnvelopeChoice {
+    /// Single contact point: the road as it is.
+    Scp,
+    /// Rigid wheel follower (radius --radius).
+    Rwf,
+    /// Tandem elliptical cam (Schmeitz), the default.
+    Dec,
 }
 
-/// Arguments (being built).
-#[derive(Debug, clap::Args)]
-pub struct ModesArgs {}
-
-/// Not built yet: this subcommand belongs to an open issue.
-pub fn run_modes(_args: ModesArgs) -> anyhow::Result<()> {
-    anyhow::bail!("this subcommand is not built yet")
+/// How the DEC cam is parameterised.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum CamChoice {
+    /// MF-Swift `[CONTACT_PATCH]` values of the TNO 205/60 R15 tyre at the load.
+    Tno,
+    /// The seed paper's eqs. 8, 9, 13 (zeta = 0.7; load 2500 N unless --load).
+    Paper,
 }
 
-/// Arguments (being built).
-#[derive(Debug, clap::Args)]
-pub struct ParamsArgs {}
+/// The integrator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum IntegratorChoice {
+    /// Classic 4th-order Runge-Kutta (explicit; refused beyond its stability limit).
+    Rk4,
+    /// Trapezoidal / Newmark average acceleration (A-stable), lift-off inside the step.
+    Implicit,
+    /// Matrix exponential with first-order hold (linear in-contact case only).
+    Exact,
+}
 
-/// Not built yet: this subcommand belongs to an open issue.
-pub fn run_params(_args: ParamsArgs) -> anyhow::Result<()> {
-    anyhow::bail!("this subcommand is not built yet")
+impl From<IntegratorChoice> for Integrator {
+    fn from(c: IntegratorChoice) -> Self {
+        match c {
+            IntegratorChoice::Rk4 => Integrator::Rk4,
+            IntegratorChoice::Implicit => Integrator::Implicit,
+            IntegratorChoice::Exact => Integrator::Exact,
+        }
+    }
+}
+
+/// Where the tyre parameters come from.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ParamSource {
+    /// Tyre parameter file (TOML; start from `envsim params --preset NAME`).
+    #[arg(long, value_name = "FILE.toml", conflicts_with = "preset")]
+    pub params: Option<String>,
+    /// Parameter preset: tno-205-60-r15 (default), quarter-car, seed.
+    #[arg(long, value_name = "NAME")]
+    pub preset: Option<String>,
+    /// Static wheel load of a fixed-axle model, N (overrides the file/preset;
+    /// also the load of the DEC contact length).
+    #[arg(long, value_name = "N")]
+    pub load: Option<f64>,
+}
+
+impl ParamSource {
+    /// Reads the parameters (file or preset) and applies `--load`.
+    pub fn resolve(&self) -> Result<TyreParams> {
+        let mut p = match (&self.params, &self.preset) {
+            (Some(path), _) => {
+                let text = std::fs::read_to_string(path)
+                    .with_context(|| format!("cannot read parameter file {path}"))?;
+                TyreParams::from_toml_str(&text).with_context(|| path.clone())?
+            }
+            (None, Some(name)) => {
+                TyreParams::preset(name).map_err(|e| UsageError(format!("--preset: {e}")))?
+            }
+            (None, None) => TyreParams::tno_205_60_r15(),
+        };
+        if let Some(load) = self.load {
+            if !(load.is_finite() && load > 0.0) {
+                return Err(UsageError(format!(
+                    "--load must be a positive finite number, got {load}"
+                ))
+                .into());
+            }
+            if p.top.kind == TopKind::Free {
+                return Err(UsageError(
+                    "--load sets the static load of a fixed-axle model; with a free top \
+                     (quarter car) the load is the weight of the masses: change them in a parameter file"
+                        .to_string(),
+                )
+                .into());
+            }
+            p.top.static_load = Some(load);
+        }
+        Ok(p)
+    }
+}
+
+/// Arguments of `envsim simulate`.
+#[derive(Debug, clap::Args)]
+#[command(after_long_help = SIMULATE_EXAMPLES)]
+pub struct SimulateArgs {
+    /// Input CSV (`-` or nothing: standard input).
+    #[arg(default_value = "-")]
+    pub input: String,
+    /// Envelope model for a raw road (ignored for an effective road).
+    #[arg(long, value_enum)]
+    pub model: Option<EnvelopeChoice>,
+    /// Speed V, m/s (> 0): the road is read at x = V t.
+    #[arg(long, value_name = "V", allow_negative_numbers = true)]
+    pub speed: f64,
+    /// Integration step, s (default dx/V; a smaller step sub-steps, output stays
+    /// one row per road sample).
+    #[arg(long, value_name = "S")]
+    pub dt: Option<f64>,
+    /// Integrator.
+    #[arg(long, value_enum, default_value = "rk4")]
+    pub integrator: IntegratorChoice,
+    #[command(flatten)]
+    pub source: ParamSource,
+    /// RWF radius, m (default R0 = 0.3135).
+    #[arg(long, value_name = "M")]
+    pub radius: Option<f64>,
+    /// DEC parameterisation.
+    #[arg(long, value_enum, default_value = "tno")]
+    pub cam: CamChoice,
+    /// DEC half contact length a, m (default from the load); sets l_s.
+    #[arg(long, value_name = "M")]
+    pub half_contact_length: Option<f64>,
+    /// DEC cam half length a_e, m (overrides).
+    #[arg(long, value_name = "M")]
+    pub a_e: Option<f64>,
+    /// DEC cam half height b_e, m (overrides).
+    #[arg(long, value_name = "M")]
+    pub b_e: Option<f64>,
+    /// DEC super-ellipse order c_e (overrides).
+    #[arg(long, value_name = "C")]
+    pub c_e: Option<f64>,
+    /// DEC cam distance l_s, m (overrides).
+    #[arg(long, value_name = "M")]
+    pub l_s: Option<f64>,
+    /// Ignore the road slope beta in the model (its column is still written).
+    #[arg(long)]
+    pub no_slope: bool,
+    /// Name of the x column.
+    #[arg(long, value_name = "NAME")]
+    pub x_col: Option<String>,
+    /// Name of the z column of a raw road.
+    #[arg(long, value_name = "NAME")]
+    pub z_col: Option<String>,
+    /// Sample spacing for input without an x column, m.
+    #[arg(long, value_name = "DX")]
+    pub dx: Option<f64>,
+    /// Resample the input linearly onto this spacing first, m.
+    #[arg(long, value_name = "DX")]
+    pub resample: Option<f64>,
+    /// Output CSV (default standard output).
+    #[arg(short, long, value_name = "OUT")]
+    pub output: Option<String>,
+}
+
+fn envelope_model(args: &SimulateArgs, load: f64) -> Result<EnvModel> {
+    let choice = args.model.unwrap_or(EnvelopeChoice::Dec);
+    Ok(match choice {
+        EnvelopeChoice::Scp => EnvModel::Scp,
+        EnvelopeChoice::Rwf => EnvModel::Rwf {
+            radius: args.radius.unwrap_or(R0),
+        },
+        EnvelopeChoice::Dec => {
+            let geo = TyreGeometry::tno_205_60_r15();
+            let mut cam = match args.cam {
+                CamChoice::Tno => {
+                    let mut cam = geo.cam(load);
+                    if let Some(a) = args.half_contact_length {
+                        cam.l_s = geo.ellips_shift * 2.0 * a;
+                    }
+                    cam
+                }
+                CamChoice::Paper => {
+                    let fz = args.source.load.unwrap_or(2500.0);
+                    let mut cam = CamParams::paper_at(fz, 0.7);
+                    if let Some(a) = args.half_contact_length {
+                        cam.a_e = geo.r0 - 0.7 * a;
+                        cam.l_s = 2.0 * a * 0.7;
+                    }
+                    cam
+                }
+            };
+            if let Some(v) = args.a_e {
+                cam.a_e = v;
+            }
+            if let Some(v) = args.b_e {
+                cam.b_e = v;
+            }
+            if let Some(v) = args.c_e {
+                cam.c_e = v;
+            }
+            if let Some(v) = args.l_s {
+                cam.l_s = v;
+            }
+            EnvModel::Dec(cam)
+        }
+    })
+}
+
+/// `envsim simulate`.
+pub fn run_simulate(args: SimulateArgs) -> Result<()> {
+    if !(args.speed.is_finite() && args.speed > 0.0) {
+        return Err(UsageError(format!(
+            "--speed must be a positive finite number (m/s), got {}",
+            args.speed
+        ))
+        .into());
+    }
+    if let Some(dt) = args.dt {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(UsageError(format!(
+                "--dt must be a positive finite number (s), got {dt}"
+            ))
+            .into());
+        }
+    }
+    let params = args.source.resolve()?;
+    let model = Model::new(&params)?;
+    let z_name = args.z_col.clone().unwrap_or_else(|| "z".to_string());
+    let popts = ProfileOptions {
+        x_col: args.x_col.clone(),
+        value_cols: vec![z_name.clone(), "w".into(), "beta".into()],
+        optional_cols: 3,
+        dx: args.dx,
+        resample: args.resample,
+    };
+    let mut reader = ProfileReader::open(&args.input, &popts)?;
+    let name = reader.name().to_string();
+    let effective = reader.header().is_some() && reader.present(1);
+    if !effective && !reader.present(0) {
+        bail!(
+            "{name}: no column '{z_name}' (a raw road) or 'w' (an effective road){}",
+            reader
+                .header()
+                .map(|h| format!(" (columns: {})", h.join(", ")))
+                .unwrap_or_default()
+        );
+    }
+    let has_beta = effective && reader.present(2);
+    let mut opts = SimOptions::new(reader.dx(), args.speed).with_dt(args.dt);
+    opts.integrator = args.integrator.into();
+    opts.x0 = reader.x0();
+    let columns = model.column_names();
+    let n = model.n_masses();
+    let mut out = CsvOut::create(args.output.as_deref(), &columns)?;
+    let mut buf = Vec::with_capacity(columns.len());
+    let no_slope = args.no_slope;
+    let mut write = |row: &envsim::ringmodel::Row, out: &mut CsvOut| -> Result<()> {
+        buf.clear();
+        row.write_values(n, &mut buf);
+        out.row(&buf)
+    };
+    if effective {
+        if args.model.is_some() {
+            eprintln!(
+                "envsim: note: {name} is an effective road (it has a 'w' column): --model is not applied"
+            );
+        }
+        let mut sim = Simulator::new(model, &opts).with_context(|| name.clone())?;
+        while let Some(r) = reader.next_row()? {
+            let beta = if has_beta { r.v[2] } else { 0.0 };
+            let sample = RoadSample {
+                w: r.v[1],
+                beta: if no_slope { 0.0 } else { beta },
+            };
+            let mut row = sim
+                .push(sample)
+                .with_context(|| format!("{name}:{}", r.line))?;
+            row.x = r.x;
+            row.beta = beta;
+            write(&row, &mut out)?;
+        }
+        if sim.samples() == 0 {
+            bail!("{name}: no data rows");
+        }
+    } else {
+        let env_model = envelope_model(&args, params.static_load())?;
+        let envelope = Envelope::new(env_model, reader.dx())
+            .map_err(|e| UsageError(format!("envelope model: {e}")))?;
+        let mut run = RoadSimulation::new(&envelope, &params, &opts)
+            .with_context(|| name.clone())?
+            .with_slope(!no_slope);
+        let mut count = 0u64;
+        let mut last_line = 0;
+        while let Some(r) = reader.next_row()? {
+            count += 1;
+            last_line = r.line;
+            if let Some(row) = run
+                .push(r.x, r.v[0])
+                .with_context(|| format!("{name}:{}", r.line))?
+            {
+                write(&row, &mut out)?;
+            }
+        }
+        if count < 2 {
+            bail!("{name}: {count} data rows; a road needs at least 2");
+        }
+        for row in run
+            .finish()
+            .with_context(|| format!("{name}:{last_line}"))?
+        {
+            write(&row, &mut out)?;
+        }
+    }
+    out.finish()
+}
+
+/// Arguments of `envsim modes`.
+#[derive(Debug, clap::Args)]
+#[command(
+    after_long_help = "Examples:\n  envsim modes\n  envsim modes --preset quarter-car --json\n  envsim modes --params mytyre.toml"
+)]
+pub struct ModesArgs {
+    #[command(flatten)]
+    pub source: ParamSource,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `envsim modes`.
+pub fn run_modes(args: ModesArgs) -> Result<()> {
+    use std::io::Write;
+    let params = args.source.resolve()?;
+    let model = Model::new(&params)?;
+    let modes = model.modes()?;
+    let limit = model.rk4_step_limit();
+    let mut out = std::io::stdout().lock();
+    if args.json {
+        let list: Vec<serde_json::Value> = (0..modes.freq_hz.len())
+            .map(|i| {
+                let shape: serde_json::Map<String, serde_json::Value> = modes
+                    .names
+                    .iter()
+                    .zip(modes.shapes.get(i).map(|s| s.as_slice()).unwrap_or(&[]))
+                    .map(|(n, v)| (n.clone(), serde_json::json!(v)))
+                    .collect();
+                serde_json::json!({
+                    "freq_hz": modes.freq_hz[i],
+                    "damped_freq_hz": modes.damped_freq_hz[i],
+                    "damping_ratio": modes.damping_ratio[i],
+                    "shape": shape,
+                })
+            })
+            .collect();
+        let doc = serde_json::json!({
+            "name": params.name,
+            "masses": modes.names,
+            "static_load_n": model.static_load(),
+            "rk4_dt_limit_s": limit,
+            "modes": list,
+        });
+        writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
+        return Ok(());
+    }
+    writeln!(
+        out,
+        "{}: {} masses ({}), static load {:.1} N, RK4 step limit {:.3e} s",
+        if params.name.is_empty() {
+            "custom"
+        } else {
+            &params.name
+        },
+        model.n_masses(),
+        modes.names.join(", "),
+        model.static_load(),
+        limit
+    )?;
+    let mut head = format!(
+        "{:>4} {:>11} {:>12} {:>8}",
+        "mode", "f_n [Hz]", "f_d [Hz]", "zeta"
+    );
+    for n in &modes.names {
+        head.push_str(&format!(" {n:>8}"));
+    }
+    writeln!(out, "{head}")?;
+    for i in 0..modes.freq_hz.len() {
+        let mut line = format!(
+            "{:>4} {:>11.3} {:>12.3} {:>8.4}",
+            i + 1,
+            modes.freq_hz[i],
+            modes.damped_freq_hz[i],
+            modes.damping_ratio[i]
+        );
+        if let Some(s) = modes.shapes.get(i) {
+            for v in s {
+                line.push_str(&format!(" {v:>8.4}"));
+            }
+        }
+        writeln!(out, "{line}")?;
+    }
+    Ok(())
+}
+
+/// Arguments of `envsim params`.
+#[derive(Debug, clap::Args)]
+#[command(
+    after_long_help = "Examples:\n  envsim params --preset quarter-car > mycar.toml\n  envsim simulate road.csv --speed 20 --params mycar.toml"
+)]
+pub struct ParamsArgs {
+    /// The preset to print: tno-205-60-r15 (default), quarter-car, seed.
+    #[arg(long, value_name = "NAME", default_value = "tno-205-60-r15")]
+    pub preset: String,
+    /// List the preset names instead.
+    #[arg(long)]
+    pub list: bool,
+}
+
+/// `envsim params`.
+pub fn run_params(args: ParamsArgs) -> Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    if args.list {
+        for p in PRESETS {
+            writeln!(out, "{p}")?;
+        }
+        return Ok(());
+    }
+    let p = TyreParams::preset(&args.preset).map_err(|e| UsageError(format!("--preset: {e}")))?;
+    writeln!(
+        out,
+        "# envsim tyre parameters, preset {}. Units: kg, N/m, N s/m, N, m/s^2.\n\
+         # Masses top to bottom; each [[mass]] holds the link (k, c) above it;\n\
+         # [contact] is the lowest link to the road (pushes, never pulls).\n\
+         # See docs/ringmodel.md for the meaning and source of every value.",
+        args.preset
+    )?;
+    write!(out, "{}", p.to_toml_string())?;
+    Ok(())
 }
