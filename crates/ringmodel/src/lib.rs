@@ -124,17 +124,6 @@ pub enum Error {
         /// Why it is invalid.
         reason: &'static str,
     },
-    /// The time step exceeds the road sample period.
-    #[error(
-        "dt = {dt} s is longer than the road sample period dx/speed = {period} s \
-         (output is one row per road sample; use a smaller dt or resample the road)"
-    )]
-    DtTooLarge {
-        /// Requested step, s.
-        dt: f64,
-        /// `dx / speed`, s.
-        period: f64,
-    },
     /// RK4 asked to step beyond its stability limit.
     #[error(
         "RK4 step dt = {dt:e} s is beyond its stability limit {limit:e} s for this model \

@@ -212,8 +212,10 @@ impl Stepper {
                         d.phi[i * MAX_STATES + j] = e[(i, j)];
                     }
                     d.p[i] = e[(i, ns)];
-                    // u = [w, wdot]: u0 = [w0, s], u' = [s, 0]  (s = slope in time)
-                    d.q[i] = e[(i, ns + 1)] + e[(i, ns + 2)] / h;
+                    // exp([[A, B, 0], [0, 0, I], [0, 0, 0]] h) = [[Φ, Γ0, Γ1], ...] with
+                    // Γ0 = ∫₀ʰ e^{Aσ} dσ B and Γ1 = ∫₀ʰ e^{A(h−τ)} τ dτ B; the input
+                    // u = [w, ẇ] is u0 + u'τ with u0 = [w0, s], u' = [s, 0].
+                    d.q[i] = e[(i, ns + 1)] + e[(i, ns + 2)];
                 }
                 if d.phi.iter().any(|x| !x.is_finite()) {
                     return Err(Error::Eigen);
@@ -477,9 +479,10 @@ pub struct SimOptions {
     pub speed: f64,
     /// The integrator.
     pub integrator: Integrator,
-    /// Requested time step, s; `None` is `dx / V`. A smaller step sub-steps:
-    /// the step used is `(dx/V) / ceil((dx/V) / dt)`, so output stays one row
-    /// per road sample. A step above `dx/V` is refused.
+    /// Largest time step, s; `None` is `dx / V`. The step used divides the
+    /// road sample period: `(dx/V) / ceil((dx/V) / dt)` (so a step below
+    /// `dx/V` sub-steps, one above it is `dx/V`), and output stays one row
+    /// per road sample.
     pub dt: Option<f64>,
     /// Position of the first sample, m (only copied to the `x` column).
     pub x0: f64,
@@ -543,9 +546,6 @@ impl SimOptions {
                         reason: "must be a finite number > 0",
                     });
                 }
-                if dt > period * (1.0 + 1e-9) {
-                    return Err(Error::DtTooLarge { dt, period });
-                }
                 let r = period / dt;
                 if r > 1e9 {
                     return Err(Error::InvalidOption {
@@ -554,7 +554,7 @@ impl SimOptions {
                         reason: "asks for more than 1e9 sub-steps per road sample",
                     });
                 }
-                ((r - 1e-9).ceil() as usize).max(1)
+                ((r - 1e-9).ceil().max(1.0)) as usize
             }
         };
         Ok((period, sub))
@@ -729,13 +729,15 @@ impl Simulator {
         }
         let model = self.stepper.model();
         let n = model.n;
+        if self.index == 0 {
+            self.w_ref = sample.w;
+        }
         let rel = RoadSample {
             w: sample.w - self.w_ref,
             beta: sample.beta,
         };
         let wdot;
         if self.index == 0 {
-            self.w_ref = sample.w;
             if self.opts.integrator == Integrator::Exact && sample.beta != 0.0 {
                 return Err(Error::ExactNotApplicable {
                     t: 0.0,
