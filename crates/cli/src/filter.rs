@@ -1,10 +1,253 @@
-//! `envsim` subcommands of this module (being built: see its issue).
+//! `envsim filter`: a road profile through an envelope model, streamed.
+//! Glue only: the filters are `envsim::envelope`.
 
-/// Arguments (being built).
+use std::collections::VecDeque;
+
+use anyhow::{Context, Result};
+use envsim::envelope::{CamParams, Envelope, Error as EnvError, FNOMIN, Model, R0, TyreGeometry};
+
+use crate::UsageError;
+use crate::io::{CsvOut, ProfileOptions, ProfileReader};
+
+const EXAMPLES: &str = "\
+Examples:
+  envsim filter examples/data/road.csv --model dec
+  envsim filter examples/data/road.csv --model rwf --radius 0.3 -o rwf.csv
+  envsim filter road.csv --model dec --load 3000            (TNO cam at 3 kN)
+  envsim filter road.csv --model dec --contact-length paper (seed paper eqs. 8, 9, 13)
+  envsim filter road.csv --model dec --a-e 0.45 --c-e 2 --l-s 0.1
+  envsim filter heights.txt --dx 0.001 --model rwf          (one column, no header)
+  envsim filter survey.csv --x-col dist --z-col height --resample 0.005
+  envsim road iso8608 --class D --length 200 --dx 0.005 --seed 1 | envsim filter - --model dec
+
+Output: CSV x,z,w,beta, one row per input row (per grid point with --resample):
+the input's x and z, the effective height w (m) and slope beta = dw/dx (-).
+SCP: w = z. RWF: w[i] = max over |j dx| <= R of z[i+j] + sqrt(R^2 - (j dx)^2) - R.
+DEC: one cam h[i] = max over |j dx| <= a_e of z[i+j] + b_e (1 - |j dx/a_e|^c_e)^(1/c_e) - b_e,
+two cams l_s apart: w = (h(x + l_s/2) + h(x - l_s/2))/2, beta = (h(x + l_s/2) - h(x - l_s/2))/l_s.
+Samples beyond the profile ends do not exist; a flat road stays flat.
+TNO cam (MF-Swift .tir, 205/60 R15): a_e = 1.4634 R0, b_e = 0.9551 R0, c_e = 1.5257,
+l_s = 0.8328 * 2a with a = R0 (0.7308 rho/R0 + 0.6715 sqrt(rho/R0)), rho = Fz/209651.5.
+Paper cam: a = -1.26e-11 Fz^2 + 2.98e-6 Fz + 0.0317, a_e = R0 - zeta a, l_s = 2 a zeta.
+The output streams with a lag of the window; memory does not grow with the input.";
+
+/// Envelope model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModelArg {
+    /// Single contact point: w = z.
+    Scp,
+    /// Rigid wheel follower of radius --radius.
+    Rwf,
+    /// Tandem elliptical cam (Schmeitz).
+    Dec,
+}
+
+/// How the DEC cam is derived from the tyre and its load.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ContactLength {
+    /// MF-Swift .tir parameterisation of the TNO 205/60 R15 (SPEC 3.3).
+    Tno,
+    /// The seed paper's eqs. 8, 9, 13 (Fz = 2500 N, zeta = 0.7 by default).
+    Paper,
+}
+
+/// Arguments of `envsim filter`.
 #[derive(Debug, clap::Args)]
-pub struct FilterArgs {}
+#[command(after_long_help = EXAMPLES)]
+pub struct FilterArgs {
+    /// Input CSV (`-` is standard input).
+    #[arg(default_value = "-")]
+    pub input: String,
+    /// Envelope model.
+    #[arg(long, value_enum, default_value_t = ModelArg::Dec)]
+    pub model: ModelArg,
+    /// RWF wheel radius R, m [default: 0.3135, the TNO R0].
+    #[arg(long)]
+    pub radius: Option<f64>,
+    /// DEC cam parameterisation.
+    #[arg(long, value_enum, default_value_t = ContactLength::Tno)]
+    pub contact_length: ContactLength,
+    /// DEC wheel load Fz, N [default: 4000 (FNOMIN) with tno, 2500 with paper].
+    #[arg(long)]
+    pub load: Option<f64>,
+    /// DEC paper parameterisation factor zeta [default: 0.7].
+    #[arg(long)]
+    pub zeta: Option<f64>,
+    /// DEC cam half length a_e, m (overrides the parameterisation).
+    #[arg(long)]
+    pub a_e: Option<f64>,
+    /// DEC cam half height b_e, m (overrides).
+    #[arg(long)]
+    pub b_e: Option<f64>,
+    /// DEC cam order c_e >= 1 (overrides).
+    #[arg(long)]
+    pub c_e: Option<f64>,
+    /// DEC distance between the two cams l_s, m (overrides).
+    #[arg(long)]
+    pub l_s: Option<f64>,
+    /// Name of the x column [default: x].
+    #[arg(long)]
+    pub x_col: Option<String>,
+    /// Name of the z column [default: z].
+    #[arg(long)]
+    pub z_col: Option<String>,
+    /// Spacing, m, for input without an x column.
+    #[arg(long)]
+    pub dx: Option<f64>,
+    /// Resample onto a uniform grid of this spacing, m (linear interpolation).
+    #[arg(long, value_name = "DX")]
+    pub resample: Option<f64>,
+    /// Output CSV (default: standard output). Written to a temporary file and
+    /// renamed when complete, so a failed run leaves no partial result.
+    #[arg(long, short = 'o')]
+    pub output: Option<String>,
+}
 
-/// Not built yet: this subcommand belongs to an open issue.
-pub fn run(_args: FilterArgs) -> anyhow::Result<()> {
-    anyhow::bail!("this subcommand is not built yet")
+/// The model the options describe (usage errors for options of another model).
+pub fn model_from_args(a: &FilterArgs) -> Result<Model> {
+    let dec_opts = [
+        ("--load", a.load),
+        ("--zeta", a.zeta),
+        ("--a-e", a.a_e),
+        ("--b-e", a.b_e),
+        ("--c-e", a.c_e),
+        ("--l-s", a.l_s),
+    ];
+    if a.model != ModelArg::Dec {
+        if let Some((flag, _)) = dec_opts.iter().find(|(_, v)| v.is_some()) {
+            return Err(UsageError(format!("{flag} applies to --model dec only")).into());
+        }
+        if a.contact_length != ContactLength::Tno {
+            return Err(UsageError("--contact-length applies to --model dec only".into()).into());
+        }
+    }
+    if a.model != ModelArg::Rwf && a.radius.is_some() {
+        return Err(UsageError("--radius applies to --model rwf only".into()).into());
+    }
+    if a.contact_length == ContactLength::Tno && a.zeta.is_some() {
+        return Err(UsageError("--zeta applies to --contact-length paper only".into()).into());
+    }
+    for (flag, v) in dec_opts.iter().chain(&[("--radius", a.radius)]) {
+        if let Some(v) = v {
+            if !v.is_finite() {
+                return Err(UsageError(format!("{flag} must be finite, got {v}")).into());
+            }
+        }
+    }
+    Ok(match a.model {
+        ModelArg::Scp => Model::Scp,
+        ModelArg::Rwf => Model::Rwf {
+            radius: a.radius.unwrap_or(R0),
+        },
+        ModelArg::Dec => {
+            let mut cam = match a.contact_length {
+                ContactLength::Tno => {
+                    let load = a.load.unwrap_or(FNOMIN);
+                    if load <= 0.0 {
+                        return Err(UsageError(format!("--load must be > 0 N, got {load}")).into());
+                    }
+                    TyreGeometry::tno_205_60_r15().cam(load)
+                }
+                ContactLength::Paper => {
+                    CamParams::paper_at(a.load.unwrap_or(2500.0), a.zeta.unwrap_or(0.7))
+                }
+            };
+            if let Some(v) = a.a_e {
+                cam.a_e = v;
+            }
+            if let Some(v) = a.b_e {
+                cam.b_e = v;
+            }
+            if let Some(v) = a.c_e {
+                cam.c_e = v;
+            }
+            if let Some(v) = a.l_s {
+                cam.l_s = v;
+            }
+            Model::Dec(cam)
+        }
+    })
+}
+
+/// The option a parameter name comes from, for messages.
+fn flag_of(name: &str) -> &str {
+    match name {
+        "radius" => "--radius",
+        "a_e" => "--a-e",
+        "b_e" => "--b-e",
+        "c_e" => "--c-e",
+        "l_s" => "--l-s (or the --load/--zeta it derives from)",
+        other => other,
+    }
+}
+
+/// Runs `envsim filter`.
+pub fn run(args: FilterArgs) -> Result<()> {
+    let model = model_from_args(&args)?;
+    let opts = ProfileOptions::road(
+        args.x_col.clone(),
+        args.z_col.clone(),
+        args.dx,
+        args.resample,
+    );
+    let mut reader = ProfileReader::open(&args.input, &opts)?;
+    let name = reader.name().to_string();
+    let env = match Envelope::new(model, reader.dx()) {
+        Ok(e) => e,
+        Err(EnvError::InvalidParameter {
+            name: p,
+            value,
+            reason,
+        }) if p != "dx" => {
+            return Err(UsageError(format!("{} = {value}: {reason}", flag_of(p))).into());
+        }
+        Err(e) => return Err(anyhow::Error::new(e).context(name.clone())),
+    };
+
+    // Write to a temporary file next to the target; rename when complete.
+    let tmp = args
+        .output
+        .as_deref()
+        .filter(|p| *p != "-")
+        .map(|p| format!("{p}.partial-{}", std::process::id()));
+    let result = filter_stream(&env, &mut reader, tmp.as_deref().or(args.output.as_deref()));
+    match (&tmp, result) {
+        (Some(t), Ok(())) => std::fs::rename(t, args.output.as_deref().unwrap_or(t))
+            .with_context(|| format!("cannot write {}", args.output.as_deref().unwrap_or(t))),
+        (Some(t), Err(e)) => {
+            let _ = std::fs::remove_file(t);
+            Err(e)
+        }
+        (None, r) => r,
+    }
+}
+
+fn filter_stream(env: &Envelope, reader: &mut ProfileReader, out: Option<&str>) -> Result<()> {
+    let name = reader.name().to_string();
+    let mut out = CsvOut::create(out, &["x", "z", "w", "beta"])?;
+    let mut stream = env.stream();
+    // (x, z) of the rows whose outputs are still in the stream: O(latency).
+    let mut pending: VecDeque<(f64, f64)> = VecDeque::with_capacity(env.latency() + 2);
+    while let Some(row) = reader.next_row()? {
+        let z = row.v[0];
+        let r = stream
+            .push(z)
+            .map_err(|e| anyhow::anyhow!("{name}:{}: {e}", row.line))?;
+        pending.push_back((row.x, z));
+        if let Some((w, beta)) = r {
+            let (x, z) = pending.pop_front().expect("a row per output");
+            out.row(&[x, z, w, beta])?;
+        }
+    }
+    let n = stream.pushed();
+    if n < 2 {
+        anyhow::bail!(
+            "{name}: profile too short: {n} data row(s), at least 2 are needed for a slope"
+        );
+    }
+    for (w, beta) in stream.finish() {
+        let (x, z) = pending.pop_front().expect("a row per output");
+        out.row(&[x, z, w, beta])?;
+    }
+    out.finish()
 }
