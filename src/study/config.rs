@@ -1,0 +1,333 @@
+//! The study's configuration: every choice the seed paper leaves open, with
+//! its default and unit.
+
+use envsim_ringmodel::TyreParams;
+use envsim_road::IsoClass;
+use serde::{Deserialize, Serialize};
+
+use super::Error;
+
+/// Which parameterisation of the tandem elliptical cam (DEC) the study uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CamChoice {
+    /// The seed paper's own (its eqs. 8, 9, 13 at Fz = 2500 N, zeta = 0.7;
+    /// `b_e`, `c_e` from the TNO file): `a_e = 0.286 m`, `l_s = 0.0548 m`.
+    Paper,
+    /// The MF-Swift `.tir` parameterisation of the TNO 205/60 R15 at the
+    /// vehicle's static load: `a_e = 1.4634 R0 = 0.459 m`, `l_s = 0.8328 · 2a`.
+    Tno,
+}
+
+impl CamChoice {
+    /// `paper` or `tno`.
+    pub fn name(self) -> &'static str {
+        match self {
+            CamChoice::Paper => "paper",
+            CamChoice::Tno => "tno",
+        }
+    }
+}
+
+impl std::str::FromStr for CamChoice {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self, Error> {
+        match s.to_ascii_lowercase().as_str() {
+            "paper" | "seed" => Ok(CamChoice::Paper),
+            "tno" | "tir" => Ok(CamChoice::Tno),
+            _ => Err(Error::Config {
+                field: "cam",
+                reason: format!("'{s}' is not a cam parameterisation (paper or tno)"),
+            }),
+        }
+    }
+}
+
+/// What the study runs, with documented defaults ([`StudyConfig::default`]).
+///
+/// The defaults reproduce the committed `docs/study` exactly.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct StudyConfig {
+    /// Driving speed `V`, m/s (default 20 m/s = 72 km/h; the seed gives none).
+    /// The road is sampled in time at `fs = V / dx`.
+    pub speed: f64,
+    /// Length of each ISO 8608 road, m (default 250 m: 12.5 s at 20 m/s).
+    pub length: f64,
+    /// Sample spacing of the ISO roads, m (default 5 mm: 63 samples under the
+    /// rigid wheel's half width `R0`, `fs = 4 kHz` at 20 m/s).
+    pub dx: f64,
+    /// The ISO 8608 classes, in order (default B, D, F as in the seed).
+    pub classes: Vec<IsoClass>,
+    /// Seeds of the road phases: one for every class, or a single seed used for
+    /// all (default `[1]`: the three roads then have the same shape and differ
+    /// only in amplitude, ×4 from class to class, which isolates what depends on
+    /// the amplitude: the envelopes' geometry and lift-off).
+    pub seeds: Vec<u64>,
+    /// The vehicle: a ring-model parameter set (default the `quarter-car`
+    /// preset: a fixed axle on an ISO F road would be unphysical).
+    pub vehicle: TyreParams,
+    /// Road length at the start of each run excluded from every figure, m
+    /// (default 10 m = 0.5 s at 20 m/s: the envelope's end effects, one
+    /// window long, and the start-up transient of the tyre and wheel modes,
+    /// 10 Hz and above, are gone by then).
+    pub lead_in: f64,
+    /// The DEC cam (default [`CamChoice::Paper`], the seed's own, since the
+    /// findings checked are the seed's).
+    pub cam: CamChoice,
+    /// Where the 0.5 m stretch of the time-domain figure starts, m from the
+    /// road start (default 100 m).
+    pub stretch_start: f64,
+    /// Length of that stretch and of the windows the time-domain comparison
+    /// counts, m (default 0.5 m, as the seed's figure 8).
+    pub stretch_length: f64,
+    /// Welch segment length in samples for the force PSD (default 4096: about
+    /// 1 Hz resolution at 4 kHz; periodic Hann, 50 % overlap).
+    pub nperseg: usize,
+    /// Height of the verification step, m (default 10 mm).
+    pub step_height: f64,
+    /// Sample spacing of the verification roads (step and sines), m (default
+    /// 1 mm, so that the shortest sine wavelength has 50 samples).
+    pub verify_dx: f64,
+    /// Amplitudes of the verification sine roads, m (default 1, 5 and 20 mm).
+    pub sine_amplitudes: Vec<f64>,
+    /// Wavelengths of the verification sine roads, m (default 25 values
+    /// log-spaced from 0.05 to 10 m).
+    pub sine_wavelengths: Vec<f64>,
+}
+
+impl Default for StudyConfig {
+    fn default() -> Self {
+        StudyConfig {
+            speed: 20.0,
+            length: 250.0,
+            dx: 0.005,
+            classes: vec![IsoClass::B, IsoClass::D, IsoClass::F],
+            seeds: vec![1],
+            vehicle: TyreParams::quarter_car(),
+            lead_in: 10.0,
+            cam: CamChoice::Paper,
+            stretch_start: 100.0,
+            stretch_length: 0.5,
+            nperseg: 4096,
+            step_height: 0.01,
+            verify_dx: 0.001,
+            sine_amplitudes: vec![0.001, 0.005, 0.02],
+            sine_wavelengths: log_space(0.05, 10.0, 25),
+        }
+    }
+}
+
+/// `n` values from `a` to `b` equally spaced in logarithm (`a`, `b` included),
+/// each rounded to 4 significant digits so that they print as they are.
+pub fn log_space(a: f64, b: f64, n: usize) -> Vec<f64> {
+    if n < 2 {
+        return vec![a];
+    }
+    (0..n)
+        .map(|i| {
+            let v = a * (b / a).powf(i as f64 / (n - 1) as f64);
+            let e = v.log10().floor() - 3.0;
+            (v / 10f64.powf(e)).round() * 10f64.powf(e)
+        })
+        .collect()
+}
+
+impl StudyConfig {
+    /// A smaller study with the same structure (for tests and quick looks):
+    /// 60 m roads, 8 sine wavelengths, 2 amplitudes, `nperseg` 1024.
+    pub fn reduced() -> StudyConfig {
+        StudyConfig {
+            length: 60.0,
+            stretch_start: 30.0,
+            lead_in: 5.0,
+            nperseg: 1024,
+            sine_amplitudes: vec![0.002, 0.02],
+            sine_wavelengths: log_space(0.05, 5.0, 8),
+            ..StudyConfig::default()
+        }
+    }
+
+    /// The seed used for the `i`-th class.
+    pub fn seed_of(&self, i: usize) -> u64 {
+        if self.seeds.len() == 1 {
+            self.seeds[0]
+        } else {
+            self.seeds[i]
+        }
+    }
+
+    /// Sampling frequency of the ISO runs, `V / dx`, Hz.
+    pub fn fs(&self) -> f64 {
+        self.speed / self.dx
+    }
+
+    /// Checks every field; the error names the field and the problem.
+    pub fn validate(&self) -> Result<(), Error> {
+        let pos = |field: &'static str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(Error::Config {
+                    field,
+                    reason: format!("{v} must be finite and positive"),
+                })
+            }
+        };
+        pos("speed", self.speed)?;
+        pos("length", self.length)?;
+        pos("dx", self.dx)?;
+        pos("stretch_length", self.stretch_length)?;
+        pos("step_height", self.step_height)?;
+        pos("verify_dx", self.verify_dx)?;
+        if !(self.lead_in.is_finite() && self.lead_in >= 0.0) {
+            return Err(Error::Config {
+                field: "lead_in",
+                reason: format!("{} must be finite and >= 0", self.lead_in),
+            });
+        }
+        if self.classes.is_empty() {
+            return Err(Error::Config {
+                field: "classes",
+                reason: "at least one ISO 8608 class is needed".into(),
+            });
+        }
+        if !(self.seeds.len() == 1 || self.seeds.len() == self.classes.len()) {
+            return Err(Error::Config {
+                field: "seeds",
+                reason: format!(
+                    "give one seed for all classes or one per class ({} classes, {} seeds)",
+                    self.classes.len(),
+                    self.seeds.len()
+                ),
+            });
+        }
+        for &a in &self.sine_amplitudes {
+            pos("sine_amplitudes", a)?;
+        }
+        for &l in &self.sine_wavelengths {
+            pos("sine_wavelengths", l)?;
+        }
+        if self.sine_amplitudes.is_empty() || self.sine_wavelengths.is_empty() {
+            return Err(Error::Config {
+                field: "sine_wavelengths",
+                reason: "at least one sine amplitude and one wavelength are needed".into(),
+            });
+        }
+        let fs = self.fs();
+        if fs / 2.0 <= 120.0 {
+            return Err(Error::Config {
+                field: "dx",
+                reason: format!(
+                    "speed/dx = {fs} Hz: the force must be sampled above 240 Hz to see the tyre mode and the 60-100 Hz band"
+                ),
+            });
+        }
+        let analysed = self.length - self.lead_in;
+        let n = (analysed / self.dx) as usize;
+        if self.nperseg < 16 || self.nperseg > n {
+            return Err(Error::Config {
+                field: "nperseg",
+                reason: format!(
+                    "{} must be between 16 and the {n} samples analysed per road (length - lead_in)",
+                    self.nperseg
+                ),
+            });
+        }
+        if fs / self.nperseg as f64 > 5.0 {
+            return Err(Error::Config {
+                field: "nperseg",
+                reason: format!(
+                    "frequency resolution {} Hz is coarser than 5 Hz: the 10-19 Hz band needs finer bins",
+                    fs / self.nperseg as f64
+                ),
+            });
+        }
+        if self.stretch_start < self.lead_in
+            || self.stretch_start + self.stretch_length > self.length
+        {
+            return Err(Error::Config {
+                field: "stretch_start",
+                reason: format!(
+                    "the stretch [{}, {}] m must lie within [lead_in, length] = [{}, {}] m",
+                    self.stretch_start,
+                    self.stretch_start + self.stretch_length,
+                    self.lead_in,
+                    self.length
+                ),
+            });
+        }
+        self.vehicle.validate().map_err(Error::Ring)?;
+        Ok(())
+    }
+}
+
+/// Parses a list of ISO 8608 class letters: `"B,D,F"`, `"BDF"` or `"b d f"`.
+///
+/// ```
+/// use envsim::study::config::parse_classes;
+/// use envsim::road::IsoClass;
+/// assert_eq!(parse_classes("B,d F").unwrap(), vec![IsoClass::B, IsoClass::D, IsoClass::F]);
+/// assert!(parse_classes("B,X").is_err());
+/// ```
+pub fn parse_classes(text: &str) -> Result<Vec<IsoClass>, Error> {
+    let mut out = Vec::new();
+    for ch in text.chars().filter(|c| !c.is_whitespace() && *c != ',') {
+        let c: IsoClass = ch.to_string().parse().map_err(|_| Error::Config {
+            field: "classes",
+            reason: format!("'{ch}' is not an ISO 8608 class (A to H)"),
+        })?;
+        out.push(c);
+    }
+    if out.is_empty() {
+        return Err(Error::Config {
+            field: "classes",
+            reason: format!("no class letter in '{text}'"),
+        });
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_validate_and_log_space_is_rounded() {
+        StudyConfig::default().validate().unwrap();
+        StudyConfig::reduced().validate().unwrap();
+        let v = log_space(0.05, 10.0, 25);
+        assert_eq!(v.len(), 25);
+        assert_eq!(v[0], 0.05);
+        assert_eq!(v[24], 10.0);
+        assert!(v.windows(2).all(|w| w[1] > w[0]));
+    }
+
+    #[test]
+    fn bad_fields_are_named() {
+        let c = StudyConfig {
+            speed: -1.0,
+            ..StudyConfig::default()
+        };
+        assert!(matches!(
+            c.validate(),
+            Err(Error::Config { field: "speed", .. })
+        ));
+        let c = StudyConfig {
+            seeds: vec![1, 2],
+            ..StudyConfig::default()
+        };
+        assert!(matches!(
+            c.validate(),
+            Err(Error::Config { field: "seeds", .. })
+        ));
+        let c = StudyConfig {
+            dx: 0.1,
+            ..StudyConfig::default()
+        };
+        assert!(matches!(
+            c.validate(),
+            Err(Error::Config { field: "dx", .. })
+        ));
+    }
+}

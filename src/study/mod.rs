@@ -1,0 +1,159 @@
+//! The reference study (SPEC §1): the seed paper's comparison of the SCP, RWF
+//! and DEC envelopes, end to end, with tables, SVG figures and a report.
+//!
+//! 1. **Verification on discrete roads.** A step of [`StudyConfig::step_height`]
+//!    and sine roads of several wavelengths and amplitudes go through the three
+//!    envelopes: the effective profiles over the step, the attenuation
+//!    `(max w − min w) / (2 A)` against wavelength, the contact force of the
+//!    vehicle over the step and its spectrum.
+//! 2. **ISO 8608 roads.** Classes B, D, F (by default) are synthesised with
+//!    fixed seeds, filtered by each envelope, and drive the vehicle (the
+//!    `quarter-car` preset, with lift-off) at [`StudyConfig::speed`]; the
+//!    contact force is compared over a 0.5 m stretch and by Welch PSD.
+//! 3. **Tables** (CSV) per road × model and the DEC-vs-RWF differences.
+//! 4. **`report.md`**: each finding of the seed stated, the measured numbers,
+//!    and whether it holds here.
+//!
+//! [`compute`] runs the numbers, [`write`] writes the files; [`run`] does both.
+//! Everything is deterministic: the same configuration gives the same tables
+//! on every run.
+//!
+//! ```no_run
+//! use envsim::study::{run, StudyConfig};
+//! let cfg = StudyConfig::reduced();
+//! let summary = run(&cfg, std::path::Path::new("study-out"), &mut |_p| {}).unwrap();
+//! println!("wrote {} files", summary.files.len());
+//! ```
+
+pub mod config;
+mod engine;
+pub mod metrics;
+pub mod plot;
+mod report;
+mod runs;
+pub mod table;
+
+use std::path::{Path, PathBuf};
+
+pub use config::{CamChoice, StudyConfig};
+pub use engine::{MODELS, cam_params, envelope_model};
+pub use metrics::ForceMetrics;
+pub use runs::{AttenuationPoint, ModelRun, RoadRun, StepRun, StudyResults, compute};
+
+/// Errors of the study.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A configuration field is out of range.
+    #[error("study option {field}: {reason}")]
+    Config {
+        /// The field (as in [`StudyConfig`]).
+        field: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The envelope filter refused its input.
+    #[error("envelope: {0}")]
+    Envelope(#[from] envsim_envelope::Error),
+    /// The ring model refused its parameters or its run.
+    #[error("ring model: {0}")]
+    Ring(#[from] envsim_ringmodel::Error),
+    /// The spectral tools refused their input.
+    #[error("spectrum: {0}")]
+    Spectral(#[from] envsim_spectral::Error),
+    /// The road generator refused its parameters.
+    #[error("road: {0}")]
+    Road(#[from] envsim_road::Error),
+    /// A figure could not be drawn.
+    #[error("figure '{title}': {reason}")]
+    Plot {
+        /// Title of the figure.
+        title: String,
+        /// What went wrong.
+        reason: String,
+    },
+    /// A table holds a non-finite number (a bug, never written).
+    #[error("table {table}, row {row}, column {column}: non-finite value")]
+    NonFinite {
+        /// Table name.
+        table: String,
+        /// Row index (0-based, header excluded).
+        row: usize,
+        /// Column name.
+        column: String,
+    },
+    /// Writing an output file failed.
+    #[error("{path}: {reason}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The system's message.
+        reason: String,
+    },
+}
+
+/// Where the study is, for a progress bar: `done` of `total` steps, and what
+/// it is doing now.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Progress {
+    /// Steps finished.
+    pub done: usize,
+    /// Steps in all.
+    pub total: usize,
+    /// The step being run.
+    pub stage: String,
+}
+
+/// What [`run`] wrote.
+#[derive(Debug, Clone)]
+pub struct Summary {
+    /// Every file written, relative to the output directory, in order.
+    pub files: Vec<PathBuf>,
+    /// The tables, as written.
+    pub tables: Vec<table::Table>,
+}
+
+/// Computes the study and writes it to `out_dir` (created if needed):
+/// `report.md`, the CSV tables and `figures/*.svg`.
+pub fn run(
+    cfg: &StudyConfig,
+    out_dir: &Path,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<Summary, Error> {
+    let results = compute(cfg, progress)?;
+    write(&results, out_dir)
+}
+
+/// Writes computed results to `out_dir`: the tables, the figures and the
+/// report. Existing files of the same names are replaced; nothing else in the
+/// directory is touched.
+pub fn write(results: &StudyResults, out_dir: &Path) -> Result<Summary, Error> {
+    let fig_dir = out_dir.join("figures");
+    std::fs::create_dir_all(&fig_dir).map_err(|e| Error::Io {
+        path: fig_dir.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    let mut files = Vec::new();
+    let tables = report::tables(results);
+    for t in &tables {
+        t.write(out_dir)?;
+        files.push(PathBuf::from(format!("{}.csv", t.name)));
+    }
+    for (name, svg) in report::figures(results)? {
+        let rel = PathBuf::from("figures").join(format!("{name}.svg"));
+        let path = out_dir.join(&rel);
+        std::fs::write(&path, svg).map_err(|e| Error::Io {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })?;
+        files.push(rel);
+    }
+    let md = report::markdown(results, &tables);
+    let path = out_dir.join("report.md");
+    std::fs::write(&path, md).map_err(|e| Error::Io {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    files.push(PathBuf::from("report.md"));
+    Ok(Summary { files, tables })
+}

@@ -1,0 +1,1106 @@
+//! The study's tables, figures and `report.md`.
+
+use std::fmt::Write as _;
+
+use super::Error;
+use super::metrics::{BANDS, pct};
+use super::plot::{DEC_COLOR, LinePlot, Marker, ROAD_COLOR, RWF_COLOR, Rgb, SCP_COLOR, Series};
+use super::runs::{ModelRun, RoadRun, STEP_AFTER, STEP_BEFORE, StudyResults};
+use super::table::{Cell, Table, format_sig};
+
+/// Figure size, pixels.
+const W: u32 = 960;
+const H: u32 = 560;
+
+/// Highest frequency drawn in the force spectra, Hz.
+const F_PLOT_MAX: f64 = 200.0;
+/// Lowest frequency drawn in the force spectra, Hz.
+const F_PLOT_MIN: f64 = 0.5;
+
+fn color(model: &str) -> Rgb {
+    match model {
+        "scp" => SCP_COLOR,
+        "rwf" => RWF_COLOR,
+        _ => DEC_COLOR,
+    }
+}
+
+fn upper(model: &str) -> String {
+    model.to_uppercase()
+}
+
+fn run<'a>(road: &'a RoadRun, model: &str) -> &'a ModelRun {
+    road.runs
+        .iter()
+        .find(|r| r.model == model)
+        .unwrap_or(&road.runs[0])
+}
+
+fn band_col(i: usize) -> String {
+    let (lo, hi) = BANDS[i];
+    format!("band_{}_{}_n", lo as u32, hi as u32)
+}
+
+/// Peak-to-peak contact force in each whole window of `len` samples from
+/// `first` on.
+fn window_p2p(fz: &[f64], first: usize, len: usize) -> Vec<f64> {
+    fz[first..]
+        .chunks_exact(len.max(1))
+        .map(|c| {
+            let (lo, hi) = c
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                    (a.min(v), b.max(v))
+                });
+            hi - lo
+        })
+        .collect()
+}
+
+/// Window counts of the time-domain comparison of one road: (windows,
+/// DEC lowest of the three, DEC < RWF, DEC < SCP, RWF < SCP).
+pub(crate) fn window_counts(road: &RoadRun, len: usize) -> (usize, usize, usize, usize, usize) {
+    let s = window_p2p(&run(road, "scp").fz, road.first, len);
+    let r = window_p2p(&run(road, "rwf").fz, road.first, len);
+    let d = window_p2p(&run(road, "dec").fz, road.first, len);
+    let mut c = (s.len(), 0, 0, 0, 0);
+    for i in 0..s.len() {
+        if d[i] < r[i] && d[i] < s[i] {
+            c.1 += 1;
+        }
+        if d[i] < r[i] {
+            c.2 += 1;
+        }
+        if d[i] < s[i] {
+            c.3 += 1;
+        }
+        if r[i] < s[i] {
+            c.4 += 1;
+        }
+    }
+    c
+}
+
+/// Distance over which `w` rises from 10 % to 90 % of the step, m.
+fn rise_length(x: &[f64], w: &[f64], h: f64) -> f64 {
+    let lo = x[w.iter().position(|&v| v >= 0.1 * h).unwrap_or(0)];
+    let hi = x[w.iter().position(|&v| v >= 0.9 * h).unwrap_or(0)];
+    hi - lo
+}
+
+/// Where `w` first leaves the flat road ahead of the step (`w > 1e-4 h`), m.
+fn first_rise(x: &[f64], w: &[f64], h: f64) -> f64 {
+    x[w.iter().position(|&v| v > 1e-4 * h).unwrap_or(0)]
+}
+
+/// All tables of the study, in the order they are written.
+pub(crate) fn tables(r: &StudyResults) -> Vec<Table> {
+    let cfg = &r.config;
+    let mut out = Vec::new();
+
+    let mut t = Table::new(
+        "roads",
+        &[
+            "class",
+            "seed",
+            "length_m",
+            "dx_m",
+            "samples",
+            "gd_n0_target_m3",
+            "gd_n0_fitted_m3",
+            "fitted_class",
+            "z_rms_m",
+            "z_rms_analytic_m",
+        ],
+    );
+    for road in &r.roads {
+        let target = road.class.gd_n0();
+        let analytic = envsim_road::iso8608::analytic_rms(
+            target,
+            2.0,
+            envsim_road::iso8608::N_MIN_DEFAULT,
+            envsim_road::iso8608::N_MAX_DEFAULT.min(0.5 / cfg.dx),
+        );
+        t.push(vec![
+            road.class.letter().to_string().into(),
+            Cell::Int(road.seed),
+            Cell::Num((road.z.len() - 1) as f64 * cfg.dx),
+            Cell::Num(cfg.dx),
+            road.z.len().into(),
+            Cell::Num(target),
+            Cell::Num(road.fitted_gd_n0),
+            road.fitted_class.letter().to_string().into(),
+            Cell::Num(road.z_rms),
+            Cell::Num(analytic),
+        ]);
+    }
+    out.push(t);
+
+    let mut t = Table::new("modes", &["system", "mode", "freq_hz", "damping_ratio"]);
+    let vname = if cfg.vehicle.name.is_empty() {
+        "vehicle".to_string()
+    } else {
+        cfg.vehicle.name.clone()
+    };
+    for (sys, modes) in [
+        (vname, &r.vehicle_modes),
+        ("tno-205-60-r15 (fixed axle)".to_string(), &r.rig_modes),
+    ] {
+        for (i, &(f, z)) in modes.iter().enumerate() {
+            t.push(vec![
+                sys.clone().into(),
+                (i + 1).into(),
+                Cell::Num(f),
+                Cell::Num(z),
+            ]);
+        }
+    }
+    out.push(t);
+
+    let mut header: Vec<String> = [
+        "class",
+        "seed",
+        "model",
+        "f_static_n",
+        "fz_rms_dyn_n",
+        "fz_max_n",
+        "fz_min_n",
+        "fz_peak_dyn_n",
+        "crest_factor",
+        "liftoff_s",
+        "liftoff_pct",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    header.extend((0..4).map(band_col));
+    header.push("mode_hz".into());
+    header.push("mode_psd_n2_per_hz".into());
+    let hdr: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
+    let mut t = Table::new("iso_force", &hdr);
+    for road in &r.roads {
+        for m in &road.runs {
+            let k = &m.metrics;
+            let mut row: Vec<Cell> = vec![
+                road.class.letter().to_string().into(),
+                Cell::Int(road.seed),
+                m.model.into(),
+                Cell::Num(k.f_static),
+                Cell::Num(k.rms_dyn),
+                Cell::Num(k.max),
+                Cell::Num(k.min),
+                Cell::Num(k.peak_dyn),
+                Cell::Num(k.crest),
+                Cell::Num(k.liftoff_time),
+                Cell::Num(100.0 * k.liftoff_fraction),
+            ];
+            row.extend(k.band_rms.iter().map(|&b| Cell::Num(b)));
+            row.push(Cell::Num(k.mode_freq));
+            row.push(Cell::Num(k.mode_level));
+            t.push(row);
+        }
+    }
+    out.push(t);
+
+    let mut header: Vec<String> = [
+        "class",
+        "mode_psd_diff_pct",
+        "mode_freq_diff_pct",
+        "fz_rms_dyn_diff_pct",
+        "fz_peak_dyn_diff_pct",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    header.extend((0..4).map(|i| band_col(i).replace("_n", "_diff_pct")));
+    let hdr: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
+    let mut t = Table::new("dec_vs_rwf", &hdr);
+    for road in &r.roads {
+        let d = &run(road, "dec").metrics;
+        let w = &run(road, "rwf").metrics;
+        let mut row: Vec<Cell> = vec![
+            road.class.letter().to_string().into(),
+            Cell::Num(pct(d.mode_level, w.mode_level)),
+            Cell::Num(pct(d.mode_freq, w.mode_freq)),
+            Cell::Num(pct(d.rms_dyn, w.rms_dyn)),
+            Cell::Num(pct(d.peak_dyn, w.peak_dyn)),
+        ];
+        row.extend((0..4).map(|i| Cell::Num(pct(d.band_rms[i], w.band_rms[i]))));
+        t.push(row);
+    }
+    out.push(t);
+
+    let mut t = Table::new(
+        "bands",
+        &[
+            "class",
+            "band_lo_hz",
+            "band_hi_hz",
+            "scp_n",
+            "rwf_n",
+            "dec_n",
+            "scp_over_rwf",
+            "scp_over_dec",
+            "dec_over_rwf",
+        ],
+    );
+    for road in &r.roads {
+        let s = &run(road, "scp").metrics;
+        let w = &run(road, "rwf").metrics;
+        let d = &run(road, "dec").metrics;
+        for (i, &(lo, hi)) in BANDS.iter().enumerate() {
+            t.push(vec![
+                road.class.letter().to_string().into(),
+                Cell::Num(lo),
+                Cell::Num(hi),
+                Cell::Num(s.band_rms[i]),
+                Cell::Num(w.band_rms[i]),
+                Cell::Num(d.band_rms[i]),
+                Cell::Num(s.band_rms[i] / w.band_rms[i]),
+                Cell::Num(s.band_rms[i] / d.band_rms[i]),
+                Cell::Num(d.band_rms[i] / w.band_rms[i]),
+            ]);
+        }
+    }
+    out.push(t);
+
+    let len = (cfg.stretch_length / cfg.dx).round() as usize;
+    let mut t = Table::new(
+        "time_windows",
+        &[
+            "class",
+            "window_m",
+            "windows",
+            "dec_lowest_pct",
+            "dec_below_rwf_pct",
+            "dec_below_scp_pct",
+            "rwf_below_scp_pct",
+        ],
+    );
+    for road in &r.roads {
+        let (n, lowest, dr, ds, rs) = window_counts(road, len);
+        let p = |c: usize| Cell::Num(100.0 * c as f64 / n.max(1) as f64);
+        t.push(vec![
+            road.class.letter().to_string().into(),
+            Cell::Num(cfg.stretch_length),
+            n.into(),
+            p(lowest),
+            p(dr),
+            p(ds),
+            p(rs),
+        ]);
+    }
+    out.push(t);
+
+    let mut header: Vec<String> = [
+        "model",
+        "step_m",
+        "w_first_rise_m",
+        "w_rise_10_90_m",
+        "fz_max_n",
+        "fz_min_n",
+        "fz_peak_dyn_n",
+        "liftoff_s",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    header.extend((0..4).map(band_col));
+    let hdr: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
+    let mut t = Table::new("step", &hdr);
+    let h = cfg.step_height;
+    for m in &r.step.runs {
+        let k = &m.metrics;
+        let mut row: Vec<Cell> = vec![
+            m.model.into(),
+            Cell::Num(h),
+            Cell::Num(first_rise(&r.step.x, &m.w, h)),
+            Cell::Num(rise_length(&r.step.x, &m.w, h)),
+            Cell::Num(k.max),
+            Cell::Num(k.min),
+            Cell::Num(k.peak_dyn),
+            Cell::Num(k.liftoff_time),
+        ];
+        row.extend(k.band_rms.iter().map(|&b| Cell::Num(b)));
+        t.push(row);
+    }
+    out.push(t);
+
+    let mut t = Table::new(
+        "attenuation",
+        &["model", "amplitude_m", "wavelength_m", "attenuation"],
+    );
+    for p in &r.attenuation {
+        t.push(vec![
+            p.model.into(),
+            Cell::Num(p.amplitude),
+            Cell::Num(p.wavelength),
+            Cell::Num(p.ratio),
+        ]);
+    }
+    out.push(t);
+    out
+}
+
+/// Points `(f, psd)` of a spectrum inside the drawn band.
+fn psd_points(m: &ModelRun) -> Vec<(f64, f64)> {
+    m.psd
+        .freq
+        .iter()
+        .zip(&m.psd.values)
+        .filter(|(f, _)| **f >= F_PLOT_MIN && **f <= F_PLOT_MAX)
+        .map(|(&f, &p)| (f, p))
+        .collect()
+}
+
+/// Every figure: `(file stem, SVG)`.
+pub(crate) fn figures(r: &StudyResults) -> Result<Vec<(String, String)>, Error> {
+    let cfg = &r.config;
+    let mut out = Vec::new();
+    let st = &r.step;
+    let h_mm = cfg.step_height * 1e3;
+
+    // Effective profiles over the step.
+    let mut p = LinePlot::new(
+        &format!("Effective road over a {h_mm} mm step (x = 0)"),
+        "position x [m]",
+        "height [mm]",
+    );
+    let sel = |v: &[f64]| -> Vec<(f64, f64)> {
+        st.x.iter()
+            .zip(v)
+            .filter(|(x, _)| **x >= -0.6 && **x <= 0.6)
+            .map(|(&x, &z)| (x, z * 1e3))
+            .collect()
+    };
+    p.series.push(Series {
+        name: "road z".into(),
+        points: sel(&st.z),
+        color: ROAD_COLOR,
+        width: 4,
+        dashed: false,
+    });
+    for m in &st.runs {
+        p.series.push(Series {
+            name: format!("{} w", upper(m.model)),
+            points: sel(&m.w),
+            color: color(m.model),
+            width: 2,
+            dashed: m.model == "scp",
+        });
+    }
+    out.push(("step_profiles".to_string(), p.to_svg(W, H)?));
+
+    // Attenuation against wavelength.
+    let mut p = LinePlot::new(
+        "Envelope attenuation on sine roads",
+        "wavelength [m]",
+        "amplitude of w / amplitude of z [-]",
+    );
+    p.x_log = true;
+    p.y_range = Some((0.0, 1.08));
+    for (ai, &a) in cfg.sine_amplitudes.iter().enumerate() {
+        for name in ["rwf", "dec"] {
+            let pts = r
+                .attenuation
+                .iter()
+                .filter(|q| q.model == name && q.amplitude == a)
+                .map(|q| (q.wavelength, q.ratio))
+                .collect();
+            p.series.push(Series {
+                name: format!("{} A = {} mm", upper(name), format_sig(a * 1e3, 3)),
+                points: pts,
+                color: color(name),
+                width: (1 + ai as u32).min(3),
+                dashed: ai % 2 == 1,
+            });
+        }
+    }
+    let scp: Vec<(f64, f64)> = r
+        .attenuation
+        .iter()
+        .filter(|q| q.model == "scp" && q.amplitude == cfg.sine_amplitudes[0])
+        .map(|q| (q.wavelength, q.ratio))
+        .collect();
+    p.line("SCP (all A)", SCP_COLOR, scp);
+    out.push(("attenuation".to_string(), p.to_svg(W, H)?));
+
+    // Contact force over the step.
+    let mut p = LinePlot::new(
+        &format!(
+            "Contact force over the {h_mm} mm step at {} m/s ({})",
+            format_sig(cfg.speed, 4),
+            cfg.vehicle.name
+        ),
+        "position x [m] (time = x / V)",
+        "contact force fz [N]",
+    );
+    for m in &st.runs {
+        let pts =
+            st.x.iter()
+                .zip(&m.fz)
+                .filter(|(x, _)| **x >= -0.5 && **x <= 2.0)
+                .map(|(&x, &f)| (x, f))
+                .collect();
+        p.line(&upper(m.model), color(m.model), pts);
+    }
+    out.push(("step_force".to_string(), p.to_svg(W, H)?));
+
+    let mut p = LinePlot::new(
+        &format!(
+            "Spectrum of the contact force over the step (periodogram of {} s)",
+            format_sig((STEP_BEFORE + STEP_AFTER) / cfg.speed, 3)
+        ),
+        "frequency [Hz]",
+        "PSD of fz [N²/Hz]",
+    );
+    p.x_log = true;
+    p.y_log = true;
+    for m in &st.runs {
+        p.line(&upper(m.model), color(m.model), psd_points(m));
+    }
+    out.push(("step_force_psd".to_string(), p.to_svg(W, H)?));
+
+    // ISO roads.
+    for road in &r.roads {
+        let c = road.class.letter();
+        let a = (cfg.stretch_start / cfg.dx).round() as usize;
+        let b = ((cfg.stretch_start + cfg.stretch_length) / cfg.dx).round() as usize;
+        let mut p = LinePlot::new(
+            &format!(
+                "ISO {c} road: contact force over {} m (x = {}–{} m, {} m/s)",
+                format_sig(cfg.stretch_length, 3),
+                format_sig(cfg.stretch_start, 4),
+                format_sig(cfg.stretch_start + cfg.stretch_length, 4),
+                format_sig(cfg.speed, 4)
+            ),
+            "position x [m]",
+            "contact force fz [N]",
+        );
+        for m in &road.runs {
+            let pts = (a..=b.min(m.fz.len() - 1))
+                .map(|i| (i as f64 * cfg.dx, m.fz[i]))
+                .collect();
+            p.line(&upper(m.model), color(m.model), pts);
+        }
+        out.push((format!("iso_{c}_force_stretch"), p.to_svg(W, H)?));
+
+        let mut p = LinePlot::new(
+            &format!(
+                "ISO {c} road: PSD of the contact force ({} m/s, Welch nperseg {})",
+                format_sig(cfg.speed, 4),
+                cfg.nperseg
+            ),
+            "frequency [Hz]",
+            "PSD of fz [N²/Hz]",
+        );
+        p.x_log = true;
+        p.y_log = true;
+        for m in &road.runs {
+            p.line(&upper(m.model), color(m.model), psd_points(m));
+            p.markers.push(Marker {
+                at: (m.metrics.mode_freq, m.metrics.mode_level),
+                label: format!(
+                    "{} {} Hz",
+                    upper(m.model),
+                    format_sig(m.metrics.mode_freq, 3)
+                ),
+                color: color(m.model),
+            });
+        }
+        out.push((format!("iso_{c}_force_psd"), p.to_svg(W, H)?));
+    }
+    Ok(out)
+}
+
+/// A number for the report, 3 significant digits.
+fn n3(v: f64) -> String {
+    format_sig(v, 3)
+}
+
+/// A signed percentage for the report.
+fn sp(v: f64) -> String {
+    let s = format_sig(v, 3);
+    if v > 0.0 {
+        format!("+{s} %")
+    } else {
+        format!("{s} %")
+    }
+}
+
+/// The report.
+pub(crate) fn markdown(r: &StudyResults, _tables: &[Table]) -> String {
+    let cfg = &r.config;
+    let mut s = String::new();
+    let classes: Vec<String> = r
+        .roads
+        .iter()
+        .map(|x| x.class.letter().to_string())
+        .collect();
+    let _ = writeln!(
+        s,
+        "# The reference study: SCP, RWF and DEC envelopes on ISO 8608 roads\n"
+    );
+    let _ = writeln!(
+        s,
+        "Generated by `envsim study` (do not edit: rerun the command). It reproduces the comparison of \
+         Zetola & Marczak, *Comparative analysis of the dynamic response of an alternative tire model* \
+         (SPEC §1), and checks each of its findings against the numbers measured here.\n"
+    );
+    let _ = writeln!(s, "## Set-up\n");
+    let _ = writeln!(
+        s,
+        "- Roads: ISO 8608 classes {} at their geometric means, {} m long, spacing {} m, \
+         band 0.011–10 cycles/m, phase seed(s) {:?}{}.",
+        classes.join(", "),
+        n3(cfg.length),
+        format_sig(cfg.dx, 3),
+        cfg.seeds,
+        if cfg.seeds.len() == 1 && r.roads.len() > 1 {
+            " (the same seed for every class: the roads have the same shape and differ only in \
+             amplitude, ×4 per class step, so every difference between classes comes from what \
+             depends on amplitude — the envelopes' geometry and lift-off)"
+        } else {
+            ""
+        }
+    );
+    let _ = writeln!(
+        s,
+        "- Envelopes: SCP (`w = z`); RWF with the TNO 205/60 R15 free radius R0 = 0.3135 m; DEC with \
+         {} (a_e = {} m, b_e = {} m, c_e = {}, l_s = {} m). On small features the two cams, l_s apart, \
+         average the road at two points: a comb filter with its first zero at V/(2 l_s) = {} Hz.",
+        match cfg.cam {
+            super::config::CamChoice::Paper => "the seed paper's own cam (its eqs. 8, 9, 13 at Fz = 2500 N, ζ = 0.7; b_e, c_e, which it leaves open, from the TNO file) — `--cam tno` selects the MF-Swift cam of the TNO 205/60 R15 at the static load".to_string(),
+            super::config::CamChoice::Tno => format!("the TNO 205/60 R15 MF-Swift cam at the static load {} N — `--cam paper` selects the seed paper's own", n3(r.static_load)),
+        },
+        n3(cam(r).a_e),
+        n3(cam(r).b_e),
+        n3(cam(r).c_e),
+        n3(cam(r).l_s),
+        n3(cfg.speed / (2.0 * cam(r).l_s))
+    );
+    let _ = writeln!(
+        s,
+        "- Vehicle: the `{}` parameter set with lift-off (the contact pushes, never pulls), static \
+         contact load {} N, driven at V = {} m/s ({} km/h); the force is sampled at V/dx = {} Hz \
+         (RK4, one step per road sample). Its modes in contact: {}.",
+        cfg.vehicle.name,
+        n3(r.static_load),
+        n3(cfg.speed),
+        n3(cfg.speed * 3.6),
+        n3(cfg.fs()),
+        r.vehicle_modes
+            .iter()
+            .map(|(f, z)| format!("{} Hz (ζ = {})", n3(*f), format_sig(*z, 2)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let _ = writeln!(
+        s,
+        "- Analysis: the first {} m of each run are left out (start-up); force PSD by Welch \
+         (periodic Hann, nperseg {}, 50 % overlap: {} Hz bins); band RMS = sqrt(∫PSD df) over \
+         0–10, 10–19, 19–60, 60–100 Hz; the tyre-mode peak is the bin of 50–120 Hz that stands highest \
+         above the spectrum's power-law trend over that band (a bump on the falling slope); dynamic force = fz − static load.\n",
+        n3(cfg.lead_in),
+        cfg.nperseg,
+        n3(cfg.fs() / cfg.nperseg as f64)
+    );
+    let _ = writeln!(
+        s,
+        "Tables: [roads.csv](roads.csv), [modes.csv](modes.csv), [iso_force.csv](iso_force.csv), \
+         [bands.csv](bands.csv), [dec_vs_rwf.csv](dec_vs_rwf.csv), [time_windows.csv](time_windows.csv), \
+         [step.csv](step.csv), [attenuation.csv](attenuation.csv).\n"
+    );
+
+    // Roads.
+    let _ = writeln!(s, "### The roads\n");
+    let _ = writeln!(
+        s,
+        "| class | Gd(n0) target [1e-6 m³] | fitted | fitted class | z RMS [mm] | analytic RMS [mm] |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    for road in &r.roads {
+        let analytic = envsim_road::iso8608::analytic_rms(
+            road.class.gd_n0(),
+            2.0,
+            envsim_road::iso8608::N_MIN_DEFAULT,
+            envsim_road::iso8608::N_MAX_DEFAULT.min(0.5 / cfg.dx),
+        );
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} |",
+            road.class.letter(),
+            n3(road.class.gd_n0() * 1e6),
+            n3(road.fitted_gd_n0 * 1e6),
+            road.fitted_class.letter(),
+            n3(road.z_rms * 1e3),
+            n3(analytic * 1e3)
+        );
+    }
+    let _ = writeln!(s);
+
+    verification(&mut s, r);
+    findings(&mut s, r);
+    s
+}
+
+fn cam(r: &StudyResults) -> envsim_envelope::CamParams {
+    super::engine::cam_params(r.static_load, r.config.cam)
+}
+
+fn verification(s: &mut String, r: &StudyResults) {
+    let cfg = &r.config;
+    let _ = writeln!(s, "## 1. Verification on discrete roads\n");
+    let _ = writeln!(
+        s,
+        "![Effective road over the step](figures/step_profiles.svg)\n\n\
+         A {} mm step at x = 0 (spacing {} mm). SCP follows the edge; RWF and DEC start to climb \
+         before it, where the wheel or the front cam first touches the edge:\n",
+        n3(cfg.step_height * 1e3),
+        n3(cfg.verify_dx * 1e3)
+    );
+    let _ = writeln!(
+        s,
+        "| model | w leaves 0 at x [m] | 10–90 % rise over [m] | max fz [N] | min fz [N] | lift-off [s] |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    for m in &r.step.runs {
+        let h = cfg.step_height;
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} |",
+            upper(m.model),
+            n3(first_rise(&r.step.x, &m.w, h)),
+            n3(rise_length(&r.step.x, &m.w, h)),
+            n3(m.metrics.max),
+            n3(m.metrics.min),
+            n3(m.metrics.liftoff_time)
+        );
+    }
+    let rwf_first = r
+        .step
+        .runs
+        .iter()
+        .find(|m| m.model == "rwf")
+        .map(|m| first_rise(&r.step.x, &m.w, cfg.step_height))
+        .unwrap_or(0.0);
+    let h = cfg.step_height;
+    let r0 = envsim_envelope::R0;
+    let _ = writeln!(
+        s,
+        "\nCheck: a rigid wheel of radius R touches a step of height h first at \
+         x = −sqrt(2Rh − h²) = {} m; measured {} m.\n",
+        n3(-(2.0 * r0 * h - h * h).sqrt()),
+        n3(rwf_first)
+    );
+    let _ = writeln!(
+        s,
+        "![Contact force over the step](figures/step_force.svg)\n\n\
+         ![Spectrum of the contact force over the step](figures/step_force_psd.svg)\n"
+    );
+    let _ = writeln!(
+        s,
+        "![Attenuation](figures/attenuation.svg)\n\n\
+         Attenuation = (max w − min w)/(2A) on sine roads, away from the ends. The envelopes pass \
+         long waves and cut short ones; being geometric (non-linear) filters, they cut more of a \
+         larger amplitude. Wavelength at which the amplitude is halved:\n"
+    );
+    let _ = writeln!(
+        s,
+        "| model | A [mm] | attenuation 0.5 at wavelength [m] | attenuation at the shortest wavelength ({} m) |",
+        n3(cfg.sine_wavelengths[0])
+    );
+    let _ = writeln!(s, "|---|---|---|---|");
+    for name in ["rwf", "dec"] {
+        for &a in &cfg.sine_amplitudes {
+            let pts: Vec<(f64, f64)> = r
+                .attenuation
+                .iter()
+                .filter(|q| q.model == name && q.amplitude == a)
+                .map(|q| (q.wavelength, q.ratio))
+                .collect();
+            let half = crossing(&pts, 0.5)
+                .map(n3)
+                .unwrap_or_else(|| "not reached".into());
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} |",
+                upper(name),
+                n3(a * 1e3),
+                half,
+                n3(pts.first().map(|p| p.1).unwrap_or(f64::NAN))
+            );
+        }
+    }
+    let _ = writeln!(s);
+}
+
+/// The first wavelength (log-interpolated) where the attenuation rises through `level`.
+fn crossing(pts: &[(f64, f64)], level: f64) -> Option<f64> {
+    for w in pts.windows(2) {
+        let ((x0, y0), (x1, y1)) = (w[0], w[1]);
+        if y0 < level && y1 >= level {
+            let t = (level - y0) / (y1 - y0);
+            return Some((x0.ln() + t * (x1.ln() - x0.ln())).exp());
+        }
+    }
+    None
+}
+
+fn verdict(holds: bool) -> &'static str {
+    if holds {
+        "**Holds.**"
+    } else {
+        "**Does not hold.**"
+    }
+}
+
+fn findings(s: &mut String, r: &StudyResults) {
+    let cfg = &r.config;
+    let _ = writeln!(s, "## 2. ISO 8608 roads: the seed's findings, one by one\n");
+    for road in &r.roads {
+        let c = road.class.letter();
+        let _ = writeln!(
+            s,
+            "![ISO {c}: force over {} m](figures/iso_{c}_force_stretch.svg)\n\n![ISO {c}: force PSD](figures/iso_{c}_force_psd.svg)\n",
+            n3(cfg.stretch_length)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "Per road and model (from [iso_force.csv](iso_force.csv)):\n"
+    );
+    let _ = writeln!(
+        s,
+        "| class | model | RMS dyn. [N] | peak dyn. [N] | crest | max [N] | lift-off [s] | 0–10 Hz [N] | 10–19 | 19–60 | 60–100 | mode [Hz] | mode PSD [N²/Hz] |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for road in &r.roads {
+        for m in &road.runs {
+            let k = &m.metrics;
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                road.class.letter(),
+                upper(m.model),
+                n3(k.rms_dyn),
+                n3(k.peak_dyn),
+                n3(k.crest),
+                n3(k.max),
+                n3(k.liftoff_time),
+                n3(k.band_rms[0]),
+                n3(k.band_rms[1]),
+                n3(k.band_rms[2]),
+                n3(k.band_rms[3]),
+                n3(k.mode_freq),
+                n3(k.mode_level)
+            );
+        }
+    }
+    let _ = writeln!(s);
+
+    // Finding 1: SCP sharpest peaks.
+    let _ = writeln!(
+        s,
+        "### Finding 1 — \"SCP presents the most accentuated peaks\"\n"
+    );
+    let mut all = true;
+    for road in &r.roads {
+        let sp_ = run(road, "scp").metrics.peak_dyn;
+        let rw = run(road, "rwf").metrics.peak_dyn;
+        let de = run(road, "dec").metrics.peak_dyn;
+        let ok = sp_ > rw && sp_ > de;
+        all &= ok;
+        let _ = writeln!(
+            s,
+            "- ISO {}: largest |fz − F_static| SCP {} N, RWF {} N, DEC {} N; crest factor SCP {}, RWF {}, DEC {}.",
+            road.class.letter(),
+            n3(sp_),
+            n3(rw),
+            n3(de),
+            n3(run(road, "scp").metrics.crest),
+            n3(run(road, "rwf").metrics.crest),
+            n3(run(road, "dec").metrics.crest)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n{} {}\n",
+        verdict(all),
+        if all {
+            "On every road the unfiltered road gives the largest force excursion: SCP feeds the tyre \
+             every short, sharp feature of the road that a finite contact patch would bridge."
+        } else {
+            "On at least one road SCP is not the largest. Where the force is clipped at zero by \
+             lift-off, the peak downward excursion is the static load for every model and the upward \
+             peak decides; see the lift-off times above."
+        }
+    );
+
+    // Finding 2: DEC attenuates most.
+    let len = (cfg.stretch_length / cfg.dx).round() as usize;
+    let _ = writeln!(
+        s,
+        "### Finding 2 — \"DEC always provides the greatest smoothing, followed by RWF\" (time domain)\n"
+    );
+    let mut all_rms = true;
+    let mut min_frac: f64 = 100.0;
+    for road in &r.roads {
+        let sr = run(road, "scp").metrics.rms_dyn;
+        let rr = run(road, "rwf").metrics.rms_dyn;
+        let dr = run(road, "dec").metrics.rms_dyn;
+        all_rms &= dr < rr && rr < sr;
+        let (n, lowest, dbr, _, _) = window_counts(road, len);
+        let frac = 100.0 * lowest as f64 / n.max(1) as f64;
+        min_frac = min_frac.min(frac);
+        let _ = writeln!(
+            s,
+            "- ISO {}: RMS dynamic force SCP {} N, RWF {} N, DEC {} N (DEC {} vs RWF). In {} of {} windows of {} m \
+             ({} %) DEC has the smallest peak-to-peak force of the three; DEC below RWF in {} %.",
+            road.class.letter(),
+            n3(sr),
+            n3(rr),
+            n3(dr),
+            sp(pct(dr, rr)),
+            lowest,
+            n,
+            n3(cfg.stretch_length),
+            n3(frac),
+            n3(100.0 * dbr as f64 / n.max(1) as f64)
+        );
+    }
+    let always = all_rms && min_frac >= 99.5;
+    let _ = writeln!(
+        s,
+        "\n{} {}\n",
+        if always {
+            verdict(true)
+        } else if all_rms {
+            "**Holds on average, not \"always\".**"
+        } else {
+            verdict(false)
+        },
+        if always {
+            "DEC < RWF < SCP in RMS on every road and DEC lowest in (nearly) every window."
+                .to_string()
+        } else if all_rms {
+            format!(
+                "The ordering DEC < RWF < SCP holds for the RMS force on every road, but not window by \
+                 window: in the worst road DEC is the smoothest in only {} % of the {} m windows. The seed's \
+                 \"always\" comes from one 0.5 m stretch per road; over a whole road the cam's longer reach \
+                 (a_e = {} m > R0) smooths more on average, while the tandem's two contact points can \
+                 also add short slope changes that a single circle does not.",
+                n3(min_frac),
+                n3(cfg.stretch_length),
+                n3(cam(r).a_e)
+            )
+        } else {
+            "The RMS ordering DEC < RWF < SCP fails on at least one road (numbers above)."
+                .to_string()
+        }
+    );
+
+    // Finding 3: below 10 Hz no difference.
+    let _ = writeln!(
+        s,
+        "### Finding 3 — \"under 10 Hz the models don't have any significant difference\"\n"
+    );
+    let mut worst: f64 = 0.0;
+    for road in &r.roads {
+        let b: Vec<f64> = road.runs.iter().map(|m| m.metrics.band_rms[0]).collect();
+        let hi = b.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let lo = b.iter().cloned().fold(f64::INFINITY, f64::min);
+        let spread = pct(hi, lo);
+        worst = worst.max(spread);
+        let _ = writeln!(
+            s,
+            "- ISO {}: band RMS 0–10 Hz SCP {} N, RWF {} N, DEC {} N: spread {} %.",
+            road.class.letter(),
+            n3(b[0]),
+            n3(b[1]),
+            n3(b[2]),
+            n3(spread)
+        );
+    }
+    let ok = worst <= 10.0;
+    let _ = writeln!(
+        s,
+        "\n{} (criterion: spread within 10 %; worst {} %.) {}\n",
+        verdict(ok),
+        n3(worst),
+        if ok {
+            "Below 10 Hz the road's wavelengths at this speed are longer than 2 m, far longer than the \
+             contact patch or the wheel radius, and every envelope passes them unchanged (see the \
+             attenuation figure)."
+        } else {
+            "Below 10 Hz the road's wavelengths are long, but the envelopes are non-linear: on a rough road \
+             the short-wave content they remove (and lift-off, which turns high-frequency force into \
+             low-frequency bursts) changes the low band too."
+        }
+    );
+
+    // Finding 4: above 19 Hz SCP clearly higher.
+    let _ = writeln!(
+        s,
+        "### Finding 4 — \"after 19 Hz the model SCP exhibits significantly higher amplitudes\"\n"
+    );
+    let mut min_ratio = f64::INFINITY;
+    for road in &r.roads {
+        let sm = &run(road, "scp").metrics;
+        let rm = &run(road, "rwf").metrics;
+        let dm = &run(road, "dec").metrics;
+        for i in 2..4 {
+            min_ratio = min_ratio
+                .min(sm.band_rms[i] / rm.band_rms[i])
+                .min(sm.band_rms[i] / dm.band_rms[i]);
+        }
+        let _ = writeln!(
+            s,
+            "- ISO {}: 19–60 Hz SCP/RWF = {}, SCP/DEC = {}; 60–100 Hz SCP/RWF = {}, SCP/DEC = {}; \
+             10–19 Hz SCP/RWF = {}.",
+            road.class.letter(),
+            n3(sm.band_rms[2] / rm.band_rms[2]),
+            n3(sm.band_rms[2] / dm.band_rms[2]),
+            n3(sm.band_rms[3] / rm.band_rms[3]),
+            n3(sm.band_rms[3] / dm.band_rms[3]),
+            n3(sm.band_rms[1] / rm.band_rms[1])
+        );
+    }
+    let ok = min_ratio >= 1.5;
+    let _ = writeln!(
+        s,
+        "\n{} (criterion: SCP at least 1.5× the band RMS of both filters above 19 Hz; smallest ratio {}.) {}\n",
+        verdict(ok),
+        n3(min_ratio),
+        if ok {
+            format!(
+                "At {} m/s, 19 Hz is a wavelength of {} m: shorter waves are increasingly bridged by the \
+                 envelopes (attenuation figure), while SCP passes them to the tyre.",
+                n3(cfg.speed),
+                n3(cfg.speed / 19.0)
+            )
+        } else {
+            "The ratio falls short on at least one road or band.".to_string()
+        }
+    );
+
+    // Finding 5: RWF vs DEC in frequency.
+    let _ = writeln!(
+        s,
+        "### Finding 5 — \"DEC and RWF agree in frequency on ISO B and D, differ on ISO F (~25 % in amplitude, 6.7 % in phase)\"\n"
+    );
+    let _ = writeln!(
+        s,
+        "| class | tyre-mode PSD, DEC vs RWF | tyre-mode frequency, DEC vs RWF | 19–60 Hz RMS | 60–100 Hz RMS |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|");
+    let mut diffs = Vec::new();
+    for road in &r.roads {
+        let d = &run(road, "dec").metrics;
+        let w = &run(road, "rwf").metrics;
+        let lvl = pct(d.mode_level, w.mode_level);
+        let frq = pct(d.mode_freq, w.mode_freq);
+        diffs.push((road.class, lvl, frq, pct(d.band_rms[3], w.band_rms[3])));
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} |",
+            road.class.letter(),
+            sp(lvl),
+            sp(frq),
+            sp(pct(d.band_rms[2], w.band_rms[2])),
+            sp(pct(d.band_rms[3], w.band_rms[3]))
+        );
+    }
+    let amp_of = |c: envsim_road::IsoClass| diffs.iter().find(|d| d.0 == c).map(|d| d.3.abs());
+    let (b, dd, f) = (
+        amp_of(envsim_road::IsoClass::B),
+        amp_of(envsim_road::IsoClass::D),
+        amp_of(envsim_road::IsoClass::F),
+    );
+    let text = match (b, dd, f) {
+        (Some(b), Some(d), Some(f)) => {
+            let agree = b <= 10.0 && d <= 10.0;
+            let differ = f > 10.0 && f > 2.0 * b.max(d);
+            let ok = agree && differ;
+            format!(
+                "{} Measured by the 60–100 Hz band RMS (the tyre-mode region, less noisy than a single PSD \
+                 bin), DEC differs from RWF by {} % on B, {} % on D and {} % on F (criterion: B and D within \
+                 10 %, F beyond 10 % and more than twice B and D). {}",
+                verdict(ok),
+                n3(b),
+                n3(d),
+                n3(f),
+                if ok {
+                    "The difference grows with roughness because both envelopes are geometric: on a smooth \
+                     road both behave almost like a linear low-pass of similar cut-off, on a rough road the \
+                     cam's flat, long super-ellipse and the circle touch different road features."
+                } else if agree {
+                    "B and D agree as the seed says, but F does not differ markedly more. Because the roads \
+                     share one shape, a difference that grows with class can only come from the envelopes' \
+                     non-linearity or lift-off; here it stays small. The seed's ISO F road is a different \
+                     random road from its ISO B road, and its DEC uses parameters it does not fully give \
+                     (eqs. 8–9 fix a_e and l_s from a contact-length fit; b_e and c_e are not stated)."
+                } else {
+                    "Already on the smoother roads DEC and RWF differ by more than 10 % near the tyre mode: \
+                     the TNO cam (a_e = 1.46 R0, order 1.53) and the circle of radius R0 have different \
+                     cut-offs (see the attenuation figure), so their short-wave content differs at every \
+                     amplitude."
+                }
+            )
+        }
+        _ => "Needs classes B, D and F to be judged.".to_string(),
+    };
+    let _ = writeln!(s, "\n{text}\n");
+
+    // Finding 6: tyre mode near 78–80 Hz.
+    let _ = writeln!(
+        s,
+        "### Finding 6 — \"a large peak close to 80 Hz, the first vibration mode of the tire\"\n"
+    );
+    let belt = r
+        .vehicle_modes
+        .iter()
+        .map(|m| m.0)
+        .filter(|f| *f >= 50.0 && *f <= 120.0)
+        .fold(f64::NAN, |a, b| if a.is_nan() { b } else { a.min(b) });
+    let rig = r.rig_modes.first().map(|m| m.0).unwrap_or(f64::NAN);
+    let mut peaks = Vec::new();
+    for road in &r.roads {
+        for m in &road.runs {
+            peaks.push(m.metrics.mode_freq);
+        }
+    }
+    let lo = peaks.iter().cloned().fold(f64::INFINITY, f64::min);
+    let hi = peaks.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let ok = lo >= 70.0 && hi <= 90.0;
+    let _ = writeln!(
+        s,
+        "Eigen-analysis: the belt mode of the vehicle in contact is at {} Hz; the TNO tyre on a fixed axle at \
+         {} Hz (the seed: 77.7 Hz; Pacejka: ~80 Hz). The resonance peak found in 50–120 Hz sits at {}–{} Hz over \
+         all roads and models ({}).\n\n{} (criterion: every peak within 70–90 Hz.) {}\n",
+        n3(belt),
+        n3(rig),
+        n3(lo),
+        n3(hi),
+        r.roads
+            .iter()
+            .map(|road| format!(
+                "ISO {}: {}",
+                road.class.letter(),
+                road.runs
+                    .iter()
+                    .map(|m| format!("{} {} Hz", upper(m.model), n3(m.metrics.mode_freq)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))
+            .collect::<Vec<_>>()
+            .join("; "),
+        verdict(ok),
+        if ok {
+            "The forced response peaks at the belt mode, as the seed observes."
+        } else {
+            "Not every spectrum peaks there: where the road's own content (falling as f⁻² in height) or \
+             lift-off dominates, the largest value in the band is not the resonance."
+        }
+    );
+}

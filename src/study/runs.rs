@@ -1,0 +1,262 @@
+//! The study's computations: discrete verification roads and ISO 8608 runs.
+
+use envsim_ringmodel::Model as RingModel;
+use envsim_road::{Iso8608Params, IsoClass, iso8608};
+use envsim_spectral::{PeriodogramConfig, Spectrum, periodogram};
+
+use super::config::StudyConfig;
+use super::engine::{self, MODELS};
+use super::metrics::ForceMetrics;
+use super::{Error, Progress};
+
+/// One envelope model's run over one road.
+#[derive(Debug, Clone)]
+pub struct ModelRun {
+    /// `scp`, `rwf` or `dec`.
+    pub model: &'static str,
+    /// Effective height, m, one per road sample.
+    pub w: Vec<f64>,
+    /// Effective slope, -, one per road sample.
+    pub beta: Vec<f64>,
+    /// Contact force, N, one per road sample (`dt = dx / V`).
+    pub fz: Vec<f64>,
+    /// PSD of the contact force over the analysed samples, N²/Hz.
+    pub psd: Spectrum,
+    /// Figures of the contact force over the analysed samples.
+    pub metrics: ForceMetrics,
+}
+
+/// The step verification: road, effective roads and forces.
+#[derive(Debug, Clone)]
+pub struct StepRun {
+    /// Position of every sample, m (the step is at `x = 0`).
+    pub x: Vec<f64>,
+    /// Road height, m.
+    pub z: Vec<f64>,
+    /// One run per model (PSD: periodogram of the whole run, boxcar).
+    pub runs: Vec<ModelRun>,
+}
+
+/// The attenuation of one envelope on one sine road.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AttenuationPoint {
+    /// `scp`, `rwf` or `dec`.
+    pub model: &'static str,
+    /// Road amplitude `A`, m.
+    pub amplitude: f64,
+    /// Road wavelength, m.
+    pub wavelength: f64,
+    /// `(max w − min w) / (2 A)` away from the road ends.
+    pub ratio: f64,
+}
+
+/// One ISO 8608 road and its runs.
+#[derive(Debug, Clone)]
+pub struct RoadRun {
+    /// The class.
+    pub class: IsoClass,
+    /// The phase seed.
+    pub seed: u64,
+    /// Road heights, m, at `x = i dx`.
+    pub z: Vec<f64>,
+    /// Fitted `Gd(n0)` of the generated road, m³ (road crate's classifier).
+    pub fitted_gd_n0: f64,
+    /// Class letter of the fit.
+    pub fitted_class: IsoClass,
+    /// RMS of the road height, m.
+    pub z_rms: f64,
+    /// One run per model, in [`MODELS`] order.
+    pub runs: Vec<ModelRun>,
+    /// Index of the first analysed sample (after the lead-in).
+    pub first: usize,
+}
+
+/// Everything the study computed.
+#[derive(Debug, Clone)]
+pub struct StudyResults {
+    /// The configuration it ran with.
+    pub config: StudyConfig,
+    /// Static contact force of the vehicle, N.
+    pub static_load: f64,
+    /// Natural frequencies (Hz) and damping ratios of the vehicle, in contact.
+    pub vehicle_modes: Vec<(f64, f64)>,
+    /// The same for the tyre on a fixed axle (`tno-205-60-r15` preset).
+    pub rig_modes: Vec<(f64, f64)>,
+    /// The step verification.
+    pub step: StepRun,
+    /// Attenuation on sine roads, per model, amplitude and wavelength.
+    pub attenuation: Vec<AttenuationPoint>,
+    /// The ISO roads, in the order of [`StudyConfig::classes`].
+    pub roads: Vec<RoadRun>,
+}
+
+fn modes_of(p: &envsim_ringmodel::TyreParams) -> Result<Vec<(f64, f64)>, Error> {
+    let m = RingModel::new(p)?.modes()?;
+    Ok(m.freq_hz
+        .iter()
+        .copied()
+        .zip(m.damping_ratio.iter().copied())
+        .collect())
+}
+
+/// Runs the whole study (no files written; see [`super::write`]).
+pub fn compute(
+    cfg: &StudyConfig,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<StudyResults, Error> {
+    cfg.validate()?;
+    let total = 2 + cfg.sine_wavelengths.len() + cfg.classes.len() * MODELS.len();
+    let mut done = 0usize;
+    let mut tick = |stage: String, done: &mut usize| {
+        progress(&Progress {
+            done: *done,
+            total,
+            stage,
+        });
+        *done += 1;
+    };
+    let f_static = engine::static_load(&cfg.vehicle);
+    tick("modes".into(), &mut done);
+    let vehicle_modes = modes_of(&cfg.vehicle)?;
+    let rig_modes = modes_of(&envsim_ringmodel::TyreParams::tno_205_60_r15())?;
+
+    tick("step".into(), &mut done);
+    let step = step_run(cfg, f_static)?;
+
+    let mut attenuation = Vec::new();
+    for &lambda in &cfg.sine_wavelengths {
+        tick(format!("sine roads, wavelength {lambda} m"), &mut done);
+        for &a in &cfg.sine_amplitudes {
+            for name in MODELS {
+                let ratio = sine_attenuation(cfg, name, f_static, a, lambda)?;
+                attenuation.push(AttenuationPoint {
+                    model: name,
+                    amplitude: a,
+                    wavelength: lambda,
+                    ratio,
+                });
+            }
+        }
+    }
+
+    let mut roads = Vec::new();
+    for (i, &class) in cfg.classes.iter().enumerate() {
+        let seed = cfg.seed_of(i);
+        let road = iso8608::generate(&Iso8608Params::class(class, cfg.length, cfg.dx, seed))?;
+        let z = road.z;
+        let fit = envsim_road::classify(&z, cfg.dx)?;
+        let z_rms = (z.iter().map(|v| v * v).sum::<f64>() / z.len() as f64).sqrt();
+        let first = (cfg.lead_in / cfg.dx).round() as usize;
+        let mut runs = Vec::new();
+        for name in MODELS {
+            tick(
+                format!("ISO {} road, {}", class.letter(), name.to_uppercase()),
+                &mut done,
+            );
+            let model = engine::envelope_model(name, f_static, cfg.cam);
+            let eff = engine::filter(&model, &z, cfg.dx)?;
+            let fz = engine::simulate(&cfg.vehicle, &eff.w, &eff.beta, cfg.dx, cfg.speed)?;
+            let tail = &fz[first..];
+            let psd = engine::psd(tail, cfg.fs(), cfg.nperseg)?;
+            let metrics = ForceMetrics::new(tail, cfg.dx / cfg.speed, f_static, &psd)?;
+            runs.push(ModelRun {
+                model: name,
+                w: eff.w,
+                beta: eff.beta,
+                fz,
+                psd,
+                metrics,
+            });
+        }
+        roads.push(RoadRun {
+            class,
+            seed,
+            z,
+            fitted_gd_n0: fit.gd_n0,
+            fitted_class: fit.class,
+            z_rms,
+            runs,
+            first,
+        });
+    }
+    progress(&Progress {
+        done: total,
+        total,
+        stage: "done".into(),
+    });
+    Ok(StudyResults {
+        config: cfg.clone(),
+        static_load: f_static,
+        vehicle_modes,
+        rig_modes,
+        step,
+        attenuation,
+        roads,
+    })
+}
+
+/// Road before the step, m (the vehicle settles on flat road first).
+pub const STEP_BEFORE: f64 = 2.0;
+/// Road after the step, m (long enough for the body mode to settle).
+pub const STEP_AFTER: f64 = 48.0;
+
+fn step_run(cfg: &StudyConfig, f_static: f64) -> Result<StepRun, Error> {
+    let dx = cfg.verify_dx;
+    let n0 = (STEP_BEFORE / dx).round() as usize;
+    let n = n0 + (STEP_AFTER / dx).round() as usize + 1;
+    let x: Vec<f64> = (0..n).map(|i| (i as f64 - n0 as f64) * dx).collect();
+    let z: Vec<f64> = (0..n)
+        .map(|i| if i >= n0 { cfg.step_height } else { 0.0 })
+        .collect();
+    let fs = cfg.speed / dx;
+    let mut runs = Vec::new();
+    for name in MODELS {
+        let model = engine::envelope_model(name, f_static, cfg.cam);
+        let eff = engine::filter(&model, &z, dx)?;
+        let fz = engine::simulate(&cfg.vehicle, &eff.w, &eff.beta, dx, cfg.speed)?;
+        let dynamic: Vec<f64> = fz.iter().map(|f| f - f_static).collect();
+        let psd = periodogram(&dynamic, fs, &PeriodogramConfig::default())?;
+        let metrics = ForceMetrics::new(&fz, dx / cfg.speed, f_static, &psd)?;
+        runs.push(ModelRun {
+            model: name,
+            w: eff.w,
+            beta: eff.beta,
+            fz,
+            psd,
+            metrics,
+        });
+    }
+    Ok(StepRun { x, z, runs })
+}
+
+/// Margin at each end of a sine road that the attenuation ignores, m: more
+/// than any envelope's half window (the DEC cam's `a_e + l_s/2 ≈ 0.52 m`).
+pub const SINE_MARGIN: f64 = 1.0;
+
+fn sine_attenuation(
+    cfg: &StudyConfig,
+    name: &str,
+    f_static: f64,
+    amplitude: f64,
+    wavelength: f64,
+) -> Result<f64, Error> {
+    let dx = cfg.verify_dx;
+    // At least 4 whole wavelengths inside the margins, and at least 4 m.
+    let inner = (4.0 * wavelength).max(4.0);
+    let len = inner + 2.0 * SINE_MARGIN;
+    let n = (len / dx).round() as usize + 1;
+    let k = std::f64::consts::TAU / wavelength;
+    let z: Vec<f64> = (0..n)
+        .map(|i| amplitude * (k * i as f64 * dx).sin())
+        .collect();
+    let model = engine::envelope_model(name, f_static, cfg.cam);
+    let eff = engine::filter(&model, &z, dx)?;
+    let lo = (SINE_MARGIN / dx).round() as usize;
+    let hi = n - lo;
+    let (mut wmin, mut wmax) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &w in &eff.w[lo..hi] {
+        wmin = wmin.min(w);
+        wmax = wmax.max(w);
+    }
+    Ok((wmax - wmin) / (2.0 * amplitude))
+}
