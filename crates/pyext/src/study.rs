@@ -1,8 +1,156 @@
-//! Bindings of this area (being built: see its issue).
+//! Binding of the reference study: `envsim.study(out_dir, **options)`.
 
+use std::path::PathBuf;
+
+use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString};
+
+use envsim::ringmodel::TyreParams;
+use envsim::study::{CamChoice, Error as StudyError, StudyConfig, config::parse_classes, run};
+
+use crate::error::bad_input;
+
+/// The study's error as a Python exception: `OSError` for a file that could
+/// not be written, `EnvsimError` (a `ValueError`) for everything else.
+fn to_py(e: StudyError) -> PyErr {
+    match e {
+        StudyError::Io { .. } => PyOSError::new_err(e.to_string()),
+        other => bad_input(other.to_string()),
+    }
+}
+
+/// The vehicle from `None` (the `quarter-car` preset), a preset name, a path
+/// to a TOML file (`str` ending in `.toml`, or an `os.PathLike`), or a dict
+/// with the TOML's structure.
+fn vehicle(params: Option<&Bound<'_, PyAny>>) -> PyResult<TyreParams> {
+    let Some(obj) = params.filter(|o| !o.is_none()) else {
+        return Ok(TyreParams::quarter_car());
+    };
+    let from_file = |path: String| -> PyResult<TyreParams> {
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| bad_input(format!("cannot read parameter file {path}: {e}")))?;
+        TyreParams::from_toml_str(&text).map_err(|e| bad_input(format!("{path}: {e}")))
+    };
+    if let Ok(s) = obj.cast::<PyString>() {
+        let s: String = s.extract()?;
+        if s.ends_with(".toml") {
+            return from_file(s);
+        }
+        return TyreParams::preset(&s).map_err(|e| bad_input(format!("params: {e}")));
+    }
+    if let Ok(d) = obj.cast::<PyDict>() {
+        let json = obj.py().import("json")?;
+        let text: String = json.call_method1("dumps", (d,))?.extract()?;
+        let p: TyreParams =
+            serde_json::from_str(&text).map_err(|e| bad_input(format!("params dict: {e}")))?;
+        p.validate()
+            .map_err(|e| bad_input(format!("params: {e}")))?;
+        return Ok(p);
+    }
+    let os = obj.py().import("os")?;
+    if let Ok(path) = os.call_method1("fspath", (obj,)) {
+        let path: String = path.str()?.extract()?;
+        return from_file(path);
+    }
+    Err(bad_input(
+        "params must be None, a preset name, a path to a TOML file, or a dict",
+    ))
+}
+
+/// Runs the reference study (ISO 8608 roads x SCP/RWF/DEC, quarter car with
+/// lift-off) and writes `report.md`, the CSV tables and `figures/*.svg` to
+/// `out_dir`, exactly as `envsim study --out DIR` does with the same options.
+///
+/// Options left at `None` keep the default (or, with `reduced=True`, the
+/// reduced study's) value. `classes` is a string such as `"B,D,F"` or a list of
+/// letters; `seeds` an int (one seed for every class) or a list (one per
+/// class); `params` a preset name, a TOML path or a dict (default
+/// `quarter-car`); `cam` `"paper"` or `"tno"`. Returns the written files'
+/// paths. The GIL is released while the study runs.
+#[pyfunction(name = "study")]
+#[pyo3(signature = (out_dir, *, speed=None, length=None, dx=None, classes=None, seeds=None,
+    params=None, cam=None, lead_in=None, stretch_start=None, nperseg=None, step_height=None,
+    reduced=false))]
+#[allow(clippy::too_many_arguments)]
+fn study_py(
+    py: Python<'_>,
+    out_dir: PathBuf,
+    speed: Option<f64>,
+    length: Option<f64>,
+    dx: Option<f64>,
+    classes: Option<&Bound<'_, PyAny>>,
+    seeds: Option<&Bound<'_, PyAny>>,
+    params: Option<&Bound<'_, PyAny>>,
+    cam: Option<&str>,
+    lead_in: Option<f64>,
+    stretch_start: Option<f64>,
+    nperseg: Option<usize>,
+    step_height: Option<f64>,
+    reduced: bool,
+) -> PyResult<Vec<String>> {
+    let mut cfg = if reduced {
+        StudyConfig::reduced()
+    } else {
+        StudyConfig::default()
+    };
+    if let Some(v) = speed {
+        cfg.speed = v;
+    }
+    if let Some(v) = length {
+        cfg.length = v;
+    }
+    if let Some(v) = dx {
+        cfg.dx = v;
+    }
+    if let Some(v) = lead_in {
+        cfg.lead_in = v;
+    }
+    if let Some(v) = stretch_start {
+        cfg.stretch_start = v;
+    }
+    if let Some(v) = nperseg {
+        cfg.nperseg = v;
+    }
+    if let Some(v) = step_height {
+        cfg.step_height = v;
+    }
+    if let Some(c) = cam {
+        cfg.cam = c.parse::<CamChoice>().map_err(to_py)?;
+    }
+    if let Some(obj) = classes.filter(|o| !o.is_none()) {
+        let text: String = if let Ok(s) = obj.extract::<String>() {
+            s
+        } else {
+            let letters: Vec<String> = obj.extract().map_err(|_| {
+                bad_input("classes must be a string like 'B,D,F' or a list of letters")
+            })?;
+            letters.join(",")
+        };
+        cfg.classes = parse_classes(&text).map_err(to_py)?;
+    }
+    if let Some(obj) = seeds.filter(|o| !o.is_none()) {
+        cfg.seeds = if let Ok(s) = obj.extract::<u64>() {
+            vec![s]
+        } else {
+            obj.extract::<Vec<u64>>()
+                .map_err(|_| bad_input("seeds must be a non-negative int or a list of them"))?
+        };
+    }
+    cfg.vehicle = vehicle(params)?;
+    let out = out_dir.clone();
+    let summary = py
+        .detach(move || run(&cfg, &out, &mut |_| {}))
+        .map_err(to_py)?;
+    Ok(summary
+        .files
+        .iter()
+        .map(|f| out_dir.join(f).display().to_string())
+        .collect())
+}
 
 /// Adds this area's functions to the module.
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(study_py, m)?)?;
     Ok(())
 }
