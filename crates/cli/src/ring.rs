@@ -19,6 +19,7 @@ Examples:
   envsim road cleat --height 0.02 --length 0.05 | envsim simulate - --model rwf --speed 10 --integrator implicit
   envsim filter road.csv --model dec | envsim simulate - --speed 20 --preset quarter-car -o out.csv
   envsim simulate road.csv --model scp --speed 30 --params mytyre.toml --dt 1e-5
+  envsim simulate road.csv --model dec --contact-length paper --preset seed --speed 20
 
 Input: a raw road (x,z columns; filtered on the fly with --model) or an
 effective road (a 'w' column and optionally 'beta', as `envsim filter` writes);
@@ -38,7 +39,7 @@ pub enum EnvelopeChoice {
     Dec,
 }
 
-/// How the DEC cam is parameterised.
+/// How the DEC cam is derived from the tyre and its load (as `envsim filter`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum CamChoice {
     /// MF-Swift `[CONTACT_PATCH]` values of the TNO 205/60 R15 tyre at the load.
@@ -143,12 +144,12 @@ pub struct SimulateArgs {
     /// RWF radius, m (default R0 = 0.3135).
     #[arg(long, value_name = "M")]
     pub radius: Option<f64>,
-    /// DEC parameterisation.
+    /// DEC parameterisation (the load is the tyre's static load unless --load).
     #[arg(long, value_enum, default_value = "tno")]
-    pub cam: CamChoice,
-    /// DEC half contact length a, m (default from the load); sets l_s.
-    #[arg(long, value_name = "M")]
-    pub half_contact_length: Option<f64>,
+    pub contact_length: CamChoice,
+    /// DEC paper parameterisation factor zeta (default 0.7).
+    #[arg(long, value_name = "Z")]
+    pub zeta: Option<f64>,
     /// DEC cam half length a_e, m (overrides).
     #[arg(long, value_name = "M")]
     pub a_e: Option<f64>,
@@ -190,23 +191,12 @@ fn envelope_model(args: &SimulateArgs, load: f64) -> Result<EnvModel> {
         },
         EnvelopeChoice::Dec => {
             let geo = TyreGeometry::tno_205_60_r15();
-            let mut cam = match args.cam {
-                CamChoice::Tno => {
-                    let mut cam = geo.cam(load);
-                    if let Some(a) = args.half_contact_length {
-                        cam.l_s = geo.ellips_shift * 2.0 * a;
-                    }
-                    cam
-                }
-                CamChoice::Paper => {
-                    let fz = args.source.load.unwrap_or(2500.0);
-                    let mut cam = CamParams::paper_at(fz, 0.7);
-                    if let Some(a) = args.half_contact_length {
-                        cam.a_e = geo.r0 - 0.7 * a;
-                        cam.l_s = 2.0 * a * 0.7;
-                    }
-                    cam
-                }
+            let mut cam = match args.contact_length {
+                CamChoice::Tno => geo.cam(load),
+                CamChoice::Paper => CamParams::paper_at(
+                    args.source.load.unwrap_or(2500.0),
+                    args.zeta.unwrap_or(0.7),
+                ),
             };
             if let Some(v) = args.a_e {
                 cam.a_e = v;

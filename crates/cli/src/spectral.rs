@@ -78,7 +78,7 @@ fn usage<T, E: std::fmt::Display>(r: std::result::Result<T, E>, flag: &str) -> R
 /// The values of one column and where they come from.
 enum Source {
     Column(ColumnReader),
-    Profile(ProfileReader),
+    Profile(Box<ProfileReader>),
 }
 
 impl Source {
@@ -137,7 +137,7 @@ pub fn run_psd(args: PsdArgs) -> Result<()> {
             )
         })?;
         let fs = 1.0 / reader.dx();
-        (Source::Profile(reader), fs)
+        (Source::Profile(Box::new(reader)), fs)
     };
     let welch = usage(Welch::new(fs, &cfg), "sampling rate")?;
     let mut stream = welch.stream();

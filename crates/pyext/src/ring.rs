@@ -1,8 +1,151 @@
-//! Bindings of this area (being built: see its issue).
+//! Bindings of the rigid-ring tyre model: `simulate`, `modes`, `tyre_params`.
 
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString};
+
+use envsim::ringmodel::{Integrator, Model, RoadSample, SimOptions, TyreParams, simulate as run};
+
+use crate::error::{RingError, bad_input};
+
+/// A 1-D float64 array as a Vec (zero-copy view when contiguous, else a copy).
+fn to_vec(a: &PyReadonlyArray1<'_, f64>) -> Vec<f64> {
+    match a.as_slice() {
+        Ok(s) => s.to_vec(),
+        Err(_) => a.as_array().to_vec(),
+    }
+}
+
+/// Tyre parameters from `None` (default preset), a preset name, a path to a
+/// TOML file (`str` ending in `.toml` or an `os.PathLike`), or a dict with the
+/// TOML's structure.
+fn resolve_params(params: Option<&Bound<'_, PyAny>>) -> PyResult<TyreParams> {
+    let Some(obj) = params else {
+        return Ok(TyreParams::tno_205_60_r15());
+    };
+    if obj.is_none() {
+        return Ok(TyreParams::tno_205_60_r15());
+    }
+    let from_file = |path: String| -> PyResult<TyreParams> {
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| bad_input(format!("cannot read parameter file {path}: {e}")))?;
+        TyreParams::from_toml_str(&text).map_err(|e| bad_input(format!("{path}: {e}")))
+    };
+    if let Ok(s) = obj.cast::<PyString>() {
+        let s: String = s.extract()?;
+        if s.ends_with(".toml") {
+            return from_file(s);
+        }
+        return Ok(TyreParams::preset(&s).map_err(RingError::from)?);
+    }
+    if let Ok(d) = obj.cast::<PyDict>() {
+        let json = obj.py().import("json")?;
+        let text: String = json.call_method1("dumps", (d,))?.extract()?;
+        let p: TyreParams = serde_json::from_str(&text)
+            .map_err(|e| bad_input(format!("params dict: {e}")))?;
+        p.validate().map_err(RingError::from)?;
+        return Ok(p);
+    }
+    let os = obj.py().import("os")?;
+    if let Ok(path) = os.call_method1("fspath", (obj,)) {
+        let path: String = path.str()?.extract()?;
+        return from_file(path);
+    }
+    Err(bad_input(
+        "params must be None, a preset name, a path to a TOML file, or a dict",
+    ))
+}
+
+/// Simulates the rigid-ring tyre model over an effective road.
+///
+/// `w` (m) is sampled every `dx` m, read at `x = speed * t`; `beta` is its
+/// slope (default 0). Returns a dict of float64 arrays with the CLI's column
+/// names: `t, x, w, beta, fz, f_axle, z_<mass>, v_<mass>, a_<mass>`.
+#[pyfunction]
+#[pyo3(signature = (w, *, dx, speed, beta=None, params=None, integrator="rk4", dt=None))]
+#[allow(clippy::too_many_arguments)]
+fn simulate<'py>(
+    py: Python<'py>,
+    w: PyReadonlyArray1<'py, f64>,
+    dx: f64,
+    speed: f64,
+    beta: Option<PyReadonlyArray1<'py, f64>>,
+    params: Option<&Bound<'py, PyAny>>,
+    integrator: &str,
+    dt: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let p = resolve_params(params)?;
+    let integ: Integrator = integrator.parse().map_err(RingError::from)?;
+    let w = to_vec(&w);
+    let beta = match beta {
+        Some(b) => {
+            let b = to_vec(&b);
+            if b.len() != w.len() {
+                return Err(bad_input(format!(
+                    "beta has {} samples but w has {}",
+                    b.len(),
+                    w.len()
+                )));
+            }
+            Some(b)
+        }
+        None => None,
+    };
+    if w.is_empty() {
+        return Err(bad_input("w is empty"));
+    }
+    let opts = SimOptions::new(dx, speed).with_integrator(integ).with_dt(dt);
+    let out = py
+        .detach(|| {
+            let road: Vec<RoadSample> = match &beta {
+                Some(b) => w
+                    .iter()
+                    .zip(b)
+                    .map(|(&w, &beta)| RoadSample { w, beta })
+                    .collect(),
+                None => w.iter().map(|&w| RoadSample { w, beta: 0.0 }).collect(),
+            };
+            run(&p, &road, &opts)
+        })
+        .map_err(RingError::from)?;
+    let d = PyDict::new(py);
+    for (name, col) in out.names.into_iter().zip(out.columns) {
+        d.set_item(name, col.into_pyarray(py))?;
+    }
+    Ok(d)
+}
+
+/// Natural frequencies (Hz) and damping ratios of the linearised in-contact
+/// tyre model, lowest first.
+#[pyfunction]
+#[pyo3(signature = (params=None))]
+fn modes<'py>(
+    py: Python<'py>,
+    params: Option<&Bound<'py, PyAny>>,
+) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    let p = resolve_params(params)?;
+    let m = Model::new(&p).map_err(RingError::from)?;
+    let modes = m.modes().map_err(RingError::from)?;
+    Ok((
+        modes.freq_hz.into_pyarray(py),
+        modes.damping_ratio.into_pyarray(py),
+    ))
+}
+
+/// A parameter preset as a dict (the TOML's structure), to modify and pass
+/// as `params=`.
+#[pyfunction]
+#[pyo3(signature = (preset="tno-205-60-r15"))]
+fn tyre_params<'py>(py: Python<'py>, preset: &str) -> PyResult<Bound<'py, PyAny>> {
+    let p = TyreParams::preset(preset).map_err(RingError::from)?;
+    let text = serde_json::to_string(&p).map_err(|e| bad_input(e.to_string()))?;
+    py.import("json")?.call_method1("loads", (text,))
+}
 
 /// Adds this area's functions to the module.
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(modes, m)?)?;
+    m.add_function(wrap_pyfunction!(tyre_params, m)?)?;
     Ok(())
 }

@@ -1,8 +1,253 @@
-//! Bindings of this area (being built: see its issue).
+//! Python bindings of `envsim::spectral`: `welch`, `csd`, `coherence`,
+//! `periodogram`, `frf_h1`, `band_rms`, `third_octave_bands`. Glue only.
 
+use std::borrow::Cow;
+
+use envsim::spectral::{
+    self as sp, Detrend, PeriodogramConfig, Scaling, Welch, WelchConfig, Window,
+};
+use numpy::{AllowTypeChange, Complex64, IntoPyArray, PyArray1, PyArrayLike1, PyReadonlyArray1};
 use pyo3::prelude::*;
+use pyo3::types::PyBool;
+
+use crate::error::{SpectralError, bad_input};
+
+/// A contiguous view of a 1-D float64 array (a copy only for strided input).
+pub(crate) fn slice<'a>(a: &'a PyReadonlyArray1<'_, f64>) -> Cow<'a, [f64]> {
+    match a.as_slice() {
+        Ok(s) => Cow::Borrowed(s),
+        Err(_) => Cow::Owned(a.as_array().iter().copied().collect()),
+    }
+}
+
+fn parse_window(w: &str) -> PyResult<Window> {
+    w.parse::<Window>().map_err(|e| SpectralError(e).into())
+}
+
+fn parse_scaling(s: &str) -> PyResult<Scaling> {
+    s.parse::<Scaling>().map_err(|e| SpectralError(e).into())
+}
+
+/// scipy's `detrend` argument: `"constant"`, `"linear"`, `"none"` or `False`.
+fn parse_detrend(d: Option<&Bound<'_, PyAny>>) -> PyResult<Detrend> {
+    let Some(d) = d else {
+        return Ok(Detrend::Constant);
+    };
+    if d.is_instance_of::<PyBool>() {
+        return if d.extract::<bool>()? {
+            Err(bad_input(
+                "detrend=True is ambiguous: use 'constant', 'linear' or False",
+            ))
+        } else {
+            Ok(Detrend::None)
+        };
+    }
+    let s: String = d
+        .extract()
+        .map_err(|_| bad_input("detrend must be 'constant', 'linear', 'none' or False"))?;
+    s.parse::<Detrend>().map_err(|e| SpectralError(e).into())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn config(
+    nperseg: Option<usize>,
+    noverlap: Option<usize>,
+    nfft: Option<usize>,
+    window: &str,
+    detrend: Option<&Bound<'_, PyAny>>,
+    scaling: &str,
+) -> PyResult<WelchConfig> {
+    Ok(WelchConfig {
+        nperseg: nperseg.unwrap_or(256),
+        noverlap,
+        nfft,
+        window: parse_window(window)?,
+        detrend: parse_detrend(detrend)?,
+        scaling: parse_scaling(scaling)?,
+    })
+}
+
+type F64Array<'py> = Bound<'py, PyArray1<f64>>;
+
+/// A 1-D input converted to float64 if needed (lists, int arrays, ...).
+pub(crate) type In<'py> = PyArrayLike1<'py, f64, AllowTypeChange>;
+
+/// Welch power spectral density, as `scipy.signal.welch` (one-sided).
+///
+/// Returns `(f, pxx)`. Unlike scipy, `nperseg` larger than `len(x)` raises
+/// `EnvsimError` instead of shrinking with a warning.
+#[pyfunction]
+#[pyo3(signature = (x, *, fs=1.0, window="hann", nperseg=None, noverlap=None, nfft=None, detrend=None, scaling="density"))]
+#[allow(clippy::too_many_arguments)]
+fn welch<'py>(
+    py: Python<'py>,
+    x: In<'py>,
+    fs: f64,
+    window: &str,
+    nperseg: Option<usize>,
+    noverlap: Option<usize>,
+    nfft: Option<usize>,
+    detrend: Option<&Bound<'py, PyAny>>,
+    scaling: &str,
+) -> PyResult<(F64Array<'py>, F64Array<'py>)> {
+    let cfg = config(nperseg, noverlap, nfft, window, detrend, scaling)?;
+    let xs = slice(&x);
+    let p = py
+        .detach(|| Welch::new(fs, &cfg)?.psd(&xs))
+        .map_err(SpectralError)?;
+    Ok((p.freq.into_pyarray(py), p.values.into_pyarray(py)))
+}
+
+/// Cross spectral density `Pxy = mean(conj(X) Y)`, as `scipy.signal.csd`.
+///
+/// Returns `(f, pxy)` with `pxy` complex128.
+#[pyfunction]
+#[pyo3(signature = (x, y, *, fs=1.0, window="hann", nperseg=None, noverlap=None, nfft=None, detrend=None, scaling="density"))]
+#[allow(clippy::too_many_arguments)]
+fn csd<'py>(
+    py: Python<'py>,
+    x: In<'py>,
+    y: In<'py>,
+    fs: f64,
+    window: &str,
+    nperseg: Option<usize>,
+    noverlap: Option<usize>,
+    nfft: Option<usize>,
+    detrend: Option<&Bound<'py, PyAny>>,
+    scaling: &str,
+) -> PyResult<(F64Array<'py>, Bound<'py, PyArray1<Complex64>>)> {
+    let cfg = config(nperseg, noverlap, nfft, window, detrend, scaling)?;
+    let (xs, ys) = (slice(&x), slice(&y));
+    let p = py
+        .detach(|| Welch::new(fs, &cfg)?.csd(&xs, &ys))
+        .map_err(SpectralError)?;
+    let v: Vec<Complex64> = p
+        .values
+        .iter()
+        .map(|c| Complex64::new(c.re, c.im))
+        .collect();
+    Ok((p.freq.into_pyarray(py), v.into_pyarray(py)))
+}
+
+/// Magnitude-squared coherence `|Pxy|^2 / (Pxx Pyy)`, as
+/// `scipy.signal.coherence`. Returns `(f, cxy)`; 0 where `Pxx Pyy = 0`.
+#[pyfunction]
+#[pyo3(signature = (x, y, *, fs=1.0, window="hann", nperseg=None, noverlap=None, nfft=None, detrend=None))]
+#[allow(clippy::too_many_arguments)]
+fn coherence<'py>(
+    py: Python<'py>,
+    x: In<'py>,
+    y: In<'py>,
+    fs: f64,
+    window: &str,
+    nperseg: Option<usize>,
+    noverlap: Option<usize>,
+    nfft: Option<usize>,
+    detrend: Option<&Bound<'py, PyAny>>,
+) -> PyResult<(F64Array<'py>, F64Array<'py>)> {
+    let cfg = config(nperseg, noverlap, nfft, window, detrend, "density")?;
+    let (xs, ys) = (slice(&x), slice(&y));
+    let p = py
+        .detach(|| Welch::new(fs, &cfg)?.coherence(&xs, &ys))
+        .map_err(SpectralError)?;
+    Ok((p.freq.into_pyarray(py), p.values.into_pyarray(py)))
+}
+
+/// FRF estimate `H1 = Pxy / Pxx` (input `x`, output `y`) and the coherence.
+/// Returns `(f, h1, cxy)` with `h1` complex128.
+#[pyfunction]
+#[pyo3(signature = (x, y, *, fs=1.0, window="hann", nperseg=None, noverlap=None, nfft=None, detrend=None))]
+#[allow(clippy::too_many_arguments)]
+fn frf_h1<'py>(
+    py: Python<'py>,
+    x: In<'py>,
+    y: In<'py>,
+    fs: f64,
+    window: &str,
+    nperseg: Option<usize>,
+    noverlap: Option<usize>,
+    nfft: Option<usize>,
+    detrend: Option<&Bound<'py, PyAny>>,
+) -> PyResult<(
+    F64Array<'py>,
+    Bound<'py, PyArray1<Complex64>>,
+    F64Array<'py>,
+)> {
+    let cfg = config(nperseg, noverlap, nfft, window, detrend, "density")?;
+    let (xs, ys) = (slice(&x), slice(&y));
+    let r = py
+        .detach(|| Welch::new(fs, &cfg)?.frf_h1(&xs, &ys))
+        .map_err(SpectralError)?;
+    let h: Vec<Complex64> = r.h1.iter().map(|c| Complex64::new(c.re, c.im)).collect();
+    Ok((
+        r.freq.into_pyarray(py),
+        h.into_pyarray(py),
+        r.coherence.into_pyarray(py),
+    ))
+}
+
+/// Periodogram (one segment of the whole signal), as
+/// `scipy.signal.periodogram` (default window boxcar). Returns `(f, pxx)`.
+#[pyfunction]
+#[pyo3(signature = (x, *, fs=1.0, window="boxcar", nfft=None, detrend=None, scaling="density"))]
+fn periodogram<'py>(
+    py: Python<'py>,
+    x: In<'py>,
+    fs: f64,
+    window: &str,
+    nfft: Option<usize>,
+    detrend: Option<&Bound<'py, PyAny>>,
+    scaling: &str,
+) -> PyResult<(F64Array<'py>, F64Array<'py>)> {
+    let cfg = PeriodogramConfig {
+        window: parse_window(window)?,
+        nfft,
+        detrend: parse_detrend(detrend)?,
+        scaling: parse_scaling(scaling)?,
+    };
+    let xs = slice(&x);
+    let p = py
+        .detach(|| sp::periodogram(&xs, fs, &cfg))
+        .map_err(SpectralError)?;
+    Ok((p.freq.into_pyarray(py), p.values.into_pyarray(py)))
+}
+
+/// RMS in the band `[lo, hi]`: `sqrt` of the integral of the PSD (trapezoids
+/// of the linearly interpolated PSD, partial bins included).
+#[pyfunction]
+#[pyo3(signature = (f, psd, lo, hi))]
+fn band_rms(f: In<'_>, psd: In<'_>, lo: f64, hi: f64) -> PyResult<f64> {
+    sp::band_rms(&slice(&f), &slice(&psd), lo, hi).map_err(|e| SpectralError(e).into())
+}
+
+/// One-third-octave bands (base 10, exact centres `10^(m/10)`) of a PSD.
+/// Returns `(centre, lower, upper, mean_square)` arrays.
+#[pyfunction]
+#[pyo3(signature = (f, psd))]
+#[allow(clippy::type_complexity)]
+fn third_octave_bands<'py>(
+    py: Python<'py>,
+    f: In<'py>,
+    psd: In<'py>,
+) -> PyResult<(F64Array<'py>, F64Array<'py>, F64Array<'py>, F64Array<'py>)> {
+    let bands = sp::third_octave_bands(&slice(&f), &slice(&psd)).map_err(SpectralError)?;
+    let col = |g: fn(&sp::Band) -> f64| bands.iter().map(g).collect::<Vec<f64>>();
+    Ok((
+        col(|b| b.centre).into_pyarray(py),
+        col(|b| b.lower).into_pyarray(py),
+        col(|b| b.upper).into_pyarray(py),
+        col(|b| b.mean_square).into_pyarray(py),
+    ))
+}
 
 /// Adds this area's functions to the module.
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(welch, m)?)?;
+    m.add_function(wrap_pyfunction!(csd, m)?)?;
+    m.add_function(wrap_pyfunction!(coherence, m)?)?;
+    m.add_function(wrap_pyfunction!(frf_h1, m)?)?;
+    m.add_function(wrap_pyfunction!(periodogram, m)?)?;
+    m.add_function(wrap_pyfunction!(band_rms, m)?)?;
+    m.add_function(wrap_pyfunction!(third_octave_bands, m)?)?;
     Ok(())
 }
