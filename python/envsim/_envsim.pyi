@@ -9,9 +9,66 @@ class EnvsimError(ValueError):
     """Bad input to envsim: a profile, a parameter or an option out of range."""
 
 # --- envelope: begin ---
+R0: float
+
+def filter(
+    z: npt.ArrayLike,
+    *,
+    dx: float,
+    model: str = "dec",
+    **tyre: float | str,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Effective road ``(w, beta)`` of ``z`` (m, every ``dx`` m) through ``model``
+    ("scp", "rwf" or "dec"); tyre options: radius (rwf); contact_length
+    ("tno"/"paper"), load, zeta, a_e, b_e, c_e, l_s (dec)."""
+
+def rigid_wheel(z: npt.ArrayLike, *, dx: float, radius: float = ...) -> npt.NDArray[np.float64]:
+    """Rigid wheel follower envelope ``w`` (m) of radius ``radius`` (default R0)."""
+
+def tandem_cam(
+    z: npt.ArrayLike,
+    *,
+    dx: float,
+    a_e: float = ...,
+    b_e: float = ...,
+    c_e: float = ...,
+    l_s: float | None = None,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Tandem elliptical cam ``(w, beta)``; defaults: the TNO 205/60 R15 cam at 4000 N."""
+
+def cam_params(
+    *, contact_length: str = "tno", load: float | None = None, zeta: float | None = None
+) -> dict[str, float]:
+    """DEC cam parameters ``{"a_e", "b_e", "c_e", "l_s"}`` (m) of a parameterisation."""
+
 # --- envelope: end ---
 
 # --- ring: begin ---
+import os as _os
+from typing import Any as _Any
+
+def simulate(
+    w: npt.ArrayLike,
+    *,
+    dx: float,
+    speed: float,
+    beta: npt.ArrayLike | None = None,
+    params: str | _os.PathLike[str] | dict[str, _Any] | None = None,
+    integrator: str = "rk4",
+    dt: float | None = None,
+) -> dict[str, npt.NDArray[np.float64]]:
+    """Rigid-ring tyre response to the effective road ``w`` (m, every ``dx`` m) at
+    ``speed`` (m/s); ``params``: preset name, TOML path or dict; integrator
+    "rk4", "implicit" or "exact". Keys: t, x, w, beta, fz, f_axle, z_/v_/a_<mass>."""
+
+def modes(
+    params: str | _os.PathLike[str] | dict[str, _Any] | None = None,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Natural frequencies (Hz) and damping ratios of the linearised in-contact model."""
+
+def tyre_params(preset: str = "tno-205-60-r15") -> dict[str, _Any]:
+    """A parameter preset as a dict with the TOML's structure."""
+
 # --- ring: end ---
 
 # --- spectral: begin ---

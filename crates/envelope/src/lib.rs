@@ -157,7 +157,7 @@ impl CamParams {
     /// `a_e = ELLIPS_LENGTH R0`, `b_e = ELLIPS_HEIGHT R0`, `c_e = ELLIPS_ORDER`,
     /// `l_s = ELLIPS_SHIFT 2a` with `a` the half contact length
     /// ([`TyreGeometry::half_contact_length`]). At FNOMIN = 4000 N:
-    /// `a_e = 0.4588`, `b_e = 0.2994`, `c_e = 1.5257`, `l_s = 0.1238` m.
+    /// `a_e = 0.4588`, `b_e = 0.2994`, `c_e = 1.5257`, `l_s = 0.1097` m.
     ///
     /// A negative or non-finite load gives a NaN `l_s`, which
     /// [`Envelope::new`] rejects.
@@ -262,7 +262,7 @@ impl TyreGeometry {
 
     /// Half contact length `a` (m) at wheel load `fz` (N):
     /// `rho = Fz / Cz`, `a = R0 (Q_RA2 rho/R0 + Q_RA1 sqrt(rho/R0))`.
-    /// At FNOMIN (4000 N) for the TNO tyre: `a = 0.0743` m.
+    /// At FNOMIN (4000 N) for the TNO tyre: `a = 0.0659` m.
     pub fn half_contact_length(&self, fz: f64) -> f64 {
         let rho = fz / self.cz;
         self.r0 * (self.q_ra2 * rho / self.r0 + self.q_ra1 * (rho / self.r0).sqrt())

@@ -1,8 +1,253 @@
-//! Bindings of this area (being built: see its issue).
+//! Python bindings of `envsim::envelope`: `filter`, `rigid_wheel`,
+//! `tandem_cam`, `cam_params`, and the constant `R0`. Glue only: numpy in,
+//! the library with the GIL released, numpy out.
 
+use std::borrow::Cow;
+
+use envsim::envelope::{CamParams, Envelope, FNOMIN, Filtered, Model, R0, TyreGeometry};
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::error::{EnvelopeError, bad_input};
+
+type F64Array<'py> = Bound<'py, PyArray1<f64>>;
+
+/// The TNO 205/60 R15 cam at FNOMIN: the defaults of `tandem_cam`.
+const TNO_A_E: f64 = 1.4634 * R0;
+const TNO_B_E: f64 = 0.9551 * R0;
+const TNO_C_E: f64 = 1.5257;
+
+/// A 1-D float64 view of `z`: numpy float64 arrays as they are (strided ones
+/// too), anything else through `numpy.asarray(z, dtype=float64)`.
+fn as_array<'py>(z: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArray1<'py, f64>> {
+    if let Ok(a) = z.extract::<PyReadonlyArray1<'py, f64>>() {
+        return Ok(a);
+    }
+    let np = z.py().import("numpy")?;
+    let kwargs = PyDict::new(z.py());
+    kwargs.set_item("dtype", "float64")?;
+    let arr = np
+        .getattr("asarray")?
+        .call((z,), Some(&kwargs))
+        .map_err(|e| bad_input(format!("z must be a 1-D array of numbers: {e}")))?;
+    let ndim: usize = arr.getattr("ndim")?.extract()?;
+    if ndim != 1 {
+        return Err(bad_input(format!(
+            "z must be a 1-D array, got {ndim} dimension(s)"
+        )));
+    }
+    arr.extract::<PyReadonlyArray1<'py, f64>>()
+}
+
+/// Runs `env` on `z` with the GIL released (zero-copy for contiguous input).
+fn run(py: Python<'_>, env: &Envelope, z: &Bound<'_, PyAny>) -> PyResult<Filtered> {
+    let arr = as_array(z)?;
+    let data: Cow<'_, [f64]> = match arr.as_slice() {
+        Ok(s) => Cow::Borrowed(s),
+        Err(_) => Cow::Owned(arr.as_array().iter().copied().collect()),
+    };
+    let data: &[f64] = &data;
+    py.detach(|| env.apply(data))
+        .map_err(|e| EnvelopeError(e).into())
+}
+
+fn envelope(model: Model, dx: f64) -> PyResult<Envelope> {
+    Envelope::new(model, dx).map_err(|e| EnvelopeError(e).into())
+}
+
+/// The cam of the tyre options: parameterisation, load, zeta and overrides.
+fn cam_from(
+    contact_length: &str,
+    load: Option<f64>,
+    zeta: Option<f64>,
+    over: [Option<f64>; 4],
+) -> PyResult<CamParams> {
+    let mut cam = match contact_length {
+        "tno" => {
+            if zeta.is_some() {
+                return Err(bad_input("zeta applies to contact_length='paper' only"));
+            }
+            let load = load.unwrap_or(FNOMIN);
+            if !(load.is_finite() && load > 0.0) {
+                return Err(bad_input(format!(
+                    "load must be a finite wheel load > 0 N, got {load}"
+                )));
+            }
+            TyreGeometry::tno_205_60_r15().cam(load)
+        }
+        "paper" => CamParams::paper_at(load.unwrap_or(2500.0), zeta.unwrap_or(0.7)),
+        other => {
+            return Err(bad_input(format!(
+                "contact_length must be 'tno' or 'paper', got {other:?}"
+            )));
+        }
+    };
+    let [a_e, b_e, c_e, l_s] = over;
+    if let Some(v) = a_e {
+        cam.a_e = v;
+    }
+    if let Some(v) = b_e {
+        cam.b_e = v;
+    }
+    if let Some(v) = c_e {
+        cam.c_e = v;
+    }
+    if let Some(v) = l_s {
+        cam.l_s = v;
+    }
+    Ok(cam)
+}
+
+const TYRE_KEYS: [&str; 8] = [
+    "radius",
+    "a_e",
+    "b_e",
+    "c_e",
+    "l_s",
+    "load",
+    "contact_length",
+    "zeta",
+];
+
+/// Effective road through an envelope model.
+///
+/// ``model``: ``"scp"`` (w = z), ``"rwf"`` (rigid wheel, keyword ``radius``,
+/// default R0 = 0.3135 m) or ``"dec"`` (tandem elliptical cam; keywords
+/// ``contact_length`` = ``"tno"`` (MF-Swift, default) or ``"paper"``,
+/// ``load`` in N (4000 / 2500), ``zeta`` (paper, 0.7), and overrides ``a_e``,
+/// ``b_e``, ``c_e``, ``l_s``). ``z``: heights (m) every ``dx`` m.
+/// Returns ``(w, beta)``: effective height (m) and slope dw/dx (-).
+/// Raises ``EnvsimError`` for NaN/inf, fewer than 2 samples, bad parameters.
+#[pyfunction]
+#[pyo3(signature = (z, *, dx, model="dec", **tyre))]
+fn filter<'py>(
+    py: Python<'py>,
+    z: &Bound<'py, PyAny>,
+    dx: f64,
+    model: &str,
+    tyre: Option<&Bound<'py, PyDict>>,
+) -> PyResult<(F64Array<'py>, F64Array<'py>)> {
+    let mut vals: [Option<f64>; 8] = [None; 8];
+    let mut contact_length = String::from("tno");
+    let mut given: Vec<&'static str> = Vec::new();
+    if let Some(kw) = tyre {
+        for (k, v) in kw.iter() {
+            let key: String = k.extract()?;
+            let Some(pos) = TYRE_KEYS.iter().position(|t| *t == key) else {
+                return Err(PyTypeError::new_err(format!(
+                    "filter() got an unexpected keyword argument '{key}' (tyre options: {})",
+                    TYRE_KEYS.join(", ")
+                )));
+            };
+            given.push(TYRE_KEYS[pos]);
+            if key == "contact_length" {
+                contact_length = v.extract()?;
+            } else {
+                vals[pos] = Some(
+                    v.extract::<f64>()
+                        .map_err(|_| bad_input(format!("{key} must be a number")))?,
+                );
+            }
+        }
+    }
+    let [radius, a_e, b_e, c_e, l_s, load, _, zeta] = vals;
+    let wrong = |allowed: &[&str], m: &str| -> PyResult<()> {
+        if let Some(k) = given.iter().find(|k| !allowed.contains(k)) {
+            return Err(bad_input(format!("{k} does not apply to model='{m}'")));
+        }
+        Ok(())
+    };
+    let m = match model {
+        "scp" => {
+            wrong(&[], "scp")?;
+            Model::Scp
+        }
+        "rwf" => {
+            wrong(&["radius"], "rwf")?;
+            Model::Rwf {
+                radius: radius.unwrap_or(R0),
+            }
+        }
+        "dec" => {
+            wrong(&TYRE_KEYS[1..], "dec")?;
+            Model::Dec(cam_from(&contact_length, load, zeta, [a_e, b_e, c_e, l_s])?)
+        }
+        other => {
+            return Err(bad_input(format!(
+                "model must be 'scp', 'rwf' or 'dec', got {other:?}"
+            )));
+        }
+    };
+    let env = envelope(m, dx)?;
+    let out = run(py, &env, z)?;
+    Ok((out.w.into_pyarray(py), out.beta.into_pyarray(py)))
+}
+
+/// Rigid wheel follower: ``w[i] = max over |j dx| <= R of z[i+j] +
+/// sqrt(R^2 - (j dx)^2) - R`` (samples beyond the ends do not exist).
+/// Equals ``scipy.ndimage.grey_dilation(z, structure=s, footprint=ones,
+/// mode="constant", cval=-inf) - R`` with ``s = sqrt(R^2 - x_j^2)``.
+#[pyfunction]
+#[pyo3(signature = (z, *, dx, radius=R0))]
+fn rigid_wheel<'py>(
+    py: Python<'py>,
+    z: &Bound<'py, PyAny>,
+    dx: f64,
+    radius: f64,
+) -> PyResult<F64Array<'py>> {
+    let env = envelope(Model::Rwf { radius }, dx)?;
+    Ok(run(py, &env, z)?.w.into_pyarray(py))
+}
+
+/// Tandem elliptical cam (Schmeitz): ``(w, beta)``. Defaults: the TNO
+/// 205/60 R15 cam at 4000 N (a_e = 0.4588, b_e = 0.2994, c_e = 1.5257,
+/// l_s = 0.1097 m).
+#[pyfunction]
+#[pyo3(signature = (z, *, dx, a_e=TNO_A_E, b_e=TNO_B_E, c_e=TNO_C_E, l_s=None))]
+fn tandem_cam<'py>(
+    py: Python<'py>,
+    z: &Bound<'py, PyAny>,
+    dx: f64,
+    a_e: f64,
+    b_e: f64,
+    c_e: f64,
+    l_s: Option<f64>,
+) -> PyResult<(F64Array<'py>, F64Array<'py>)> {
+    let l_s = l_s.unwrap_or_else(|| CamParams::tno(FNOMIN).l_s);
+    let env = envelope(Model::Dec(CamParams { a_e, b_e, c_e, l_s }), dx)?;
+    let out = run(py, &env, z)?;
+    Ok((out.w.into_pyarray(py), out.beta.into_pyarray(py)))
+}
+
+/// The DEC cam parameters as a dict ``{"a_e", "b_e", "c_e", "l_s"}`` (m):
+/// ``contact_length="tno"`` (MF-Swift, ``load`` default 4000 N) or
+/// ``"paper"`` (the seed's eqs. 8, 9, 13; ``load`` 2500 N, ``zeta`` 0.7).
+#[pyfunction]
+#[pyo3(signature = (*, contact_length="tno", load=None, zeta=None))]
+fn cam_params<'py>(
+    py: Python<'py>,
+    contact_length: &str,
+    load: Option<f64>,
+    zeta: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let cam = cam_from(contact_length, load, zeta, [None; 4])?;
+    cam.validate().map_err(EnvelopeError)?;
+    let d = PyDict::new(py);
+    d.set_item("a_e", cam.a_e)?;
+    d.set_item("b_e", cam.b_e)?;
+    d.set_item("c_e", cam.c_e)?;
+    d.set_item("l_s", cam.l_s)?;
+    Ok(d)
+}
 
 /// Adds this area's functions to the module.
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(filter, m)?)?;
+    m.add_function(wrap_pyfunction!(rigid_wheel, m)?)?;
+    m.add_function(wrap_pyfunction!(tandem_cam, m)?)?;
+    m.add_function(wrap_pyfunction!(cam_params, m)?)?;
+    m.add("R0", R0)?;
     Ok(())
 }
