@@ -397,3 +397,15 @@ fn lift_off_force_is_never_negative() {
     assert!(fz.contains(&0.0));
     assert!(*fz.last().unwrap() > 0.0);
 }
+
+#[test]
+fn example_parameter_files_are_the_presets() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/data");
+    for name in envsim::ringmodel::PRESETS {
+        let text = std::fs::read_to_string(dir.join(format!("{name}.toml"))).unwrap();
+        let p = TyreParams::from_toml_str(&text).unwrap();
+        assert_eq!(p, TyreParams::preset(name).unwrap(), "{name}");
+        let o = run(&["params", "--preset", name]);
+        assert_eq!(String::from_utf8(o.stdout).unwrap(), text, "{name}");
+    }
+}
