@@ -170,52 +170,19 @@ impl Dilator {
             };
             return Self::gallop(&d, lo, hi, guess);
         }
-        let d_hi = d(hi);
-        if d_hi <= 0.0 {
-            return hi + 1;
-        }
-        // Answer in (a, c]: d(a) <= 0 < d(c). Interpolate (regula falsi on the
-        // integer grid), bisecting when a step gains less than half.
-        let (mut a, mut fa, mut c, mut fc) = (lo, d_lo, hi, d_hi);
-        let mut bisect = false;
-        while c - a > 1 {
-            let m = if bisect {
-                a + (c - a) / 2
-            } else {
-                let t = fa / (fa - fc);
-                let m = a + ((c - a) as f64 * t) as usize;
-                m.clamp(a + 1, c - 1)
-            };
-            let width = c - a;
-            let fm = d(m);
-            if fm > 0.0 {
-                c = m;
-                fc = fm;
-                // Often the answer is m itself: one probe to the left.
-                if c - a > 1 {
-                    let f1 = d(c - 1);
-                    if f1 > 0.0 {
-                        c -= 1;
-                        fc = f1;
-                    } else {
-                        return c;
-                    }
-                }
-            } else {
-                a = m;
-                fa = fm;
-                if c - a > 1 {
-                    let f1 = d(a + 1);
-                    if f1 > 0.0 {
-                        return a + 1;
-                    }
-                    a += 1;
-                    fa = f1;
-                }
-            }
-            bisect = 2 * (c - a) > width;
-        }
-        c
+        // Super-ellipse: the breakpoint is where the mean table slope over the
+        // span q - k reaches -(zq - zk)/(q - k); look it up, then gallop.
+        let dk = (q - b.k) as f64;
+        let tau = -(zq - b.z) / dk;
+        let t = self.kernel.slope_index(tau) as f64;
+        let w = self.kernel.half_width() as f64;
+        let x = q as f64 + (t - w) - 0.5 * dk + 0.5;
+        let guess = if x.is_finite() && x > lo as f64 {
+            if x >= hi as f64 { hi } else { x as usize }
+        } else {
+            lo + 1
+        };
+        Self::gallop(&d, lo, hi, guess)
     }
 
     /// Exact search of the breakpoint in `(lo, hi + 1]` (with `d(lo) <= 0`),

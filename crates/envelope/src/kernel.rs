@@ -47,6 +47,13 @@ pub struct Kernel {
     dx: f64,
     table: Vec<f64>,
     adjusted: usize,
+    /// `slope[t] = g(u) - g(u + 1)` with `u = t - W`, `t = 0..2W`
+    /// (nondecreasing: the table is concave).
+    slope: Vec<f64>,
+    /// Slope scale (m per sample) of the bucket map `y = s / (|s| + s0)`.
+    s0: f64,
+    /// `bucket[i]`: first `t` with `slope[t] >=` the lower edge of bucket i.
+    bucket: Vec<u32>,
 }
 
 /// Error-free sum: `a + b = s + e` exactly (Knuth's TwoSum).
@@ -176,12 +183,53 @@ impl Kernel {
                 adjusted += 1;
             }
         }
+        let w = table.len() - 1;
+        let at = |u: isize| table[u.unsigned_abs()];
+        let slope: Vec<f64> = (0..2 * w)
+            .map(|t| {
+                let u = t as isize - w as isize;
+                at(u) - at(u + 1)
+            })
+            .collect();
+        let s0 = match shape {
+            Shape::Circle { radius } => dx / radius,
+            Shape::SuperEllipse { a_e, b_e, .. } => b_e / a_e * dx,
+        }
+        .max(f64::MIN_POSITIVE);
+        let nb = (8 * w + 64).min(1 << 22);
+        let bucket = (0..nb)
+            .map(|i| {
+                let y = -1.0 + 2.0 * i as f64 / nb as f64;
+                let tau = s0 * y / (1.0 - y.abs());
+                slope.partition_point(|&v| v < tau) as u32
+            })
+            .collect();
         Kernel {
             shape,
             dx,
             table,
             adjusted,
+            slope,
+            s0,
+            bucket,
         }
+    }
+
+    /// Approximate `t` (see `slope`) where the table's slope per sample
+    /// reaches `tau`: an O(1) bucket lookup, exact to within a bucket.
+    #[inline]
+    pub(crate) fn slope_index(&self, tau: f64) -> usize {
+        let y = tau / (tau.abs() + self.s0);
+        let nb = self.bucket.len();
+        let f = (y + 1.0) * 0.5 * nb as f64;
+        let i = if f.is_finite() && f > 0.0 {
+            (f as usize).min(nb - 1)
+        } else if f > 0.0 {
+            nb - 1
+        } else {
+            0
+        };
+        (self.bucket[i] as usize).min(self.slope.len())
     }
 
     /// The sampled kernel, `g[0..=half_width]` (m), `g[0] = 0`.
