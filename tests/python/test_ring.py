@@ -74,7 +74,8 @@ def lsim_chain(M, C, K, kc, cc, w, t):
 
 def sine_road(n: int, dx: float, amp: float = 2e-4) -> np.ndarray:
     x = np.arange(n) * dx
-    return amp * (np.sin(2 * np.pi * 1.3 * x) + 0.5 * np.sin(2 * np.pi * 7.1 * x + 0.3))
+    w = amp * (np.sin(2 * np.pi * 1.3 * x) + 0.5 * np.sin(2 * np.pi * 7.1 * x + 0.3))
+    return w - w[0]  # start at 0: lsim starts at rest at 0, envsim in equilibrium at w[0]
 
 
 @pytest.mark.parametrize("integrator,rtol", [("exact", 1e-9), ("implicit", 2e-3), ("rk4", 1e-6)])
@@ -243,7 +244,7 @@ def test_cli_matches_python(tmp_path: pathlib.Path) -> None:
     w = sine_road(1500, dx)
     x = np.arange(len(w)) * dx
     f = tmp_path / "eff.csv"
-    f.write_text("x,w\n" + "".join(f"{a!r},{b!r}\n" for a, b in zip(x, w)))
+    f.write_text("x,w\n" + "".join(f"{float(a)!r},{float(b)!r}\n" for a, b in zip(x, w)))
     res = subprocess.run(
         [envsim_bin(), "simulate", str(f), "--speed", str(speed), "--preset", "quarter-car", "--integrator", "implicit"],
         capture_output=True,
@@ -261,7 +262,7 @@ def test_cli_matches_python(tmp_path: pathlib.Path) -> None:
         np.testing.assert_array_equal(data[:, i], py[name], err_msg=name)
     # raw road, SCP, no slope: the same as Python on w = z
     g = tmp_path / "raw.csv"
-    g.write_text("x,z\n" + "".join(f"{a!r},{b!r}\n" for a, b in zip(x, w)))
+    g.write_text("x,z\n" + "".join(f"{float(a)!r},{float(b)!r}\n" for a, b in zip(x, w)))
     res = subprocess.run(
         [envsim_bin(), "simulate", str(g), "--model", "scp", "--no-slope", "--speed", str(speed)],
         capture_output=True,

@@ -2,7 +2,7 @@
 
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyString};
+use pyo3::types::{PyBool, PyDict, PyFloat, PyString};
 
 use envsim::ringmodel::{Integrator, Model, RoadSample, SimOptions, TyreParams, simulate as run};
 
@@ -14,6 +14,51 @@ fn to_vec(a: &PyReadonlyArray1<'_, f64>) -> Vec<f64> {
         Ok(s) => s.to_vec(),
         Err(_) => a.as_array().to_vec(),
     }
+}
+
+/// A Python value (dict, list, str, bool, int, float) as JSON.
+fn to_json(obj: &Bound<'_, PyAny>) -> PyResult<serde_json::Value> {
+    use serde_json::Value;
+    if obj.is_none() {
+        return Ok(Value::Null);
+    }
+    if let Ok(d) = obj.cast::<PyDict>() {
+        let mut map = serde_json::Map::new();
+        for (k, v) in d.iter() {
+            let key: String = k
+                .extract()
+                .map_err(|_| bad_input("params dict: keys must be strings"))?;
+            map.insert(key, to_json(&v)?);
+        }
+        return Ok(Value::Object(map));
+    }
+    if let Ok(b) = obj.cast::<PyBool>() {
+        return Ok(Value::Bool(b.is_true()));
+    }
+    if let Ok(s) = obj.cast::<PyString>() {
+        return Ok(Value::String(s.extract()?));
+    }
+    if let Ok(i) = obj.extract::<i64>() {
+        if obj.cast::<PyFloat>().is_err() {
+            return Ok(Value::from(i));
+        }
+    }
+    if let Ok(f) = obj.extract::<f64>() {
+        return serde_json::Number::from_f64(f)
+            .map(Value::Number)
+            .ok_or_else(|| bad_input(format!("params dict: {f} is not a finite number")));
+    }
+    if let Ok(items) = obj.try_iter() {
+        let mut v = Vec::new();
+        for item in items {
+            v.push(to_json(&item?)?);
+        }
+        return Ok(Value::Array(v));
+    }
+    Err(bad_input(format!(
+        "params dict: cannot read a value of type {}",
+        obj.get_type().name()?
+    )))
 }
 
 /// Tyre parameters from `None` (default preset), a preset name, a path to a
@@ -38,10 +83,11 @@ fn resolve_params(params: Option<&Bound<'_, PyAny>>) -> PyResult<TyreParams> {
         }
         return Ok(TyreParams::preset(&s).map_err(RingError::from)?);
     }
-    if let Ok(d) = obj.cast::<PyDict>() {
-        let json = obj.py().import("json")?;
-        let text: String = json.call_method1("dumps", (d,))?.extract()?;
-        let p: TyreParams = serde_json::from_str(&text)
+    if obj.cast::<PyDict>().is_ok() {
+        // Through a serde_json::Value built from the Python objects themselves:
+        // floats are taken as they are (no text round trip).
+        let value = to_json(obj)?;
+        let p: TyreParams = serde_json::from_value(value)
             .map_err(|e| bad_input(format!("params dict: {e}")))?;
         p.validate().map_err(RingError::from)?;
         return Ok(p);
