@@ -14,7 +14,7 @@
 //! 4. **`report.md`**: each finding of the seed stated, the measured numbers,
 //!    and whether it holds here.
 //!
-//! [`compute`] runs the numbers, [`write`] writes the files; [`run`] does both.
+//! [`compute`] runs the numbers, [`write()`] writes the files; [`run`] does both.
 //! Everything is deterministic: the same configuration gives the same tables
 //! on every run.
 //!

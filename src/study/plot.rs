@@ -260,7 +260,8 @@ fn pad(lo: f64, hi: f64, log: bool, frac: f64) -> (f64, f64) {
 /// A tick label: short, with an exponent only for very large or small values.
 fn tick(v: f64) -> String {
     let a = v.abs();
-    if v == 0.0 {
+    // Round-off of a tick at zero (e.g. -5.6e-17) reads as 0.
+    if a < 1e-10 {
         "0".to_string()
     } else if !(1e-3..1e5).contains(&a) {
         let s = format!("{v:.1e}");

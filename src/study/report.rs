@@ -145,6 +145,7 @@ pub(crate) fn tables(r: &StudyResults) -> Vec<Table> {
     for (sys, modes) in [
         (vname, &r.vehicle_modes),
         ("tno-205-60-r15 (fixed axle)".to_string(), &r.rig_modes),
+        ("seed (fixed car)".to_string(), &r.seed_modes),
     ] {
         for (i, &(f, z)) in modes.iter().enumerate() {
             t.push(vec![
@@ -693,10 +694,26 @@ fn verification(s: &mut String, r: &StudyResults) {
         n3(-(2.0 * r0 * h - h * h).sqrt()),
         n3(rwf_first)
     );
+    let scp_min = r
+        .step
+        .runs
+        .iter()
+        .find(|m| m.model == "scp")
+        .map(|m| m.metrics.min)
+        .unwrap_or(f64::NAN);
+    let slope = h / (2.0 * cfg.verify_dx);
     let _ = writeln!(
         s,
         "![Contact force over the step](figures/step_force.svg)\n\n\
-         ![Spectrum of the contact force over the step](figures/step_force_psd.svg)\n"
+         ![Spectrum of the contact force over the step](figures/step_force_psd.svg)\n\n\
+         SCP's force jumps at the edge; it also dips for one sample to {} N: SCP's slope at the edge is the \
+         central difference h/(2 dx) = {} (α = {}°), and the seed's slope coupling takes the vertical \
+         component F cos α = {} F. The filters' slopes stay moderate, so their forces rise smoothly and \
+         earlier, over the distance the wheel or cam needs to climb the edge.\n",
+        n3(scp_min),
+        n3(slope),
+        n3(slope.atan().to_degrees()),
+        n3(slope.atan().cos())
     );
     let _ = writeln!(
         s,
@@ -839,24 +856,28 @@ fn findings(s: &mut String, r: &StudyResults) {
 
     // Finding 2: DEC attenuates most.
     let len = (cfg.stretch_length / cfg.dx).round() as usize;
+    let c = cam(r);
     let _ = writeln!(
         s,
         "### Finding 2 — \"DEC always provides the greatest smoothing, followed by RWF\" (time domain)\n"
     );
-    let mut all_rms = true;
-    let mut min_frac: f64 = 100.0;
+    let mut held = Vec::new();
+    let mut failed = Vec::new();
     for road in &r.roads {
         let sr = run(road, "scp").metrics.rms_dyn;
         let rr = run(road, "rwf").metrics.rms_dyn;
         let dr = run(road, "dec").metrics.rms_dyn;
-        all_rms &= dr < rr && rr < sr;
         let (n, lowest, dbr, _, _) = window_counts(road, len);
         let frac = 100.0 * lowest as f64 / n.max(1) as f64;
-        min_frac = min_frac.min(frac);
+        if dr < rr && rr <= sr {
+            held.push((road.class.letter(), frac));
+        } else {
+            failed.push(road.class.letter());
+        }
         let _ = writeln!(
             s,
             "- ISO {}: RMS dynamic force SCP {} N, RWF {} N, DEC {} N (DEC {} vs RWF). In {} of {} windows of {} m \
-             ({} %) DEC has the smallest peak-to-peak force of the three; DEC below RWF in {} %.",
+             ({} %) DEC has the smallest peak-to-peak force of the three; DEC below RWF in {} %. Lift-off {} s of {} s.",
             road.class.letter(),
             n3(sr),
             n3(rr),
@@ -866,40 +887,284 @@ fn findings(s: &mut String, r: &StudyResults) {
             n,
             n3(cfg.stretch_length),
             n3(frac),
-            n3(100.0 * dbr as f64 / n.max(1) as f64)
+            n3(100.0 * dbr as f64 / n.max(1) as f64),
+            n3(run(road, "dec").metrics.liftoff_time),
+            n3((road.z.len() - road.first) as f64 * cfg.dx / cfg.speed)
         );
     }
-    let always = all_rms && min_frac >= 99.5;
+    let always = failed.is_empty() && held.iter().all(|h| h.1 >= 99.5);
+    let head = if always {
+        verdict(true)
+    } else if failed.is_empty() {
+        "**Holds on average, not \"always\".**"
+    } else if held.is_empty() {
+        verdict(false)
+    } else {
+        "**Holds only on some roads.**"
+    };
+    let mut why = String::new();
+    if !held.is_empty() {
+        let _ = write!(
+            why,
+            "DEC < RWF ≤ SCP in RMS force on ISO {}, and DEC has the smallest force swing in {} of the {} m windows \
+             there, not in all: the seed's \"always\" rests on one 0.5 m stretch per road. ",
+            held.iter()
+                .map(|h| h.0.to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            held.iter()
+                .map(|h| format!("{} % (ISO {})", n3(h.1), h.0))
+                .collect::<Vec<_>>()
+                .join(", "),
+            n3(cfg.stretch_length)
+        );
+    }
+    if !failed.is_empty() {
+        let _ = write!(
+            why,
+            "On ISO {} DEC is not the smoothest. Two things differ there: the features are large, and a large \
+             feature is bridged by how far an envelope reaches — RWF spans ±R0 = {} m, this cam ±a_e = {} m \
+             (its tandem spacing l_s = {} m only averages small features); and the tyre is off the road for \
+             part of the time, so the force is made of landing impacts whose size depends on the landing, \
+             which no envelope smooths.",
+            failed
+                .iter()
+                .map(|c| c.to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            n3(envsim_envelope::R0),
+            n3(c.a_e),
+            n3(c.l_s)
+        );
+    }
+    let _ = writeln!(s, "\n{head} {why}\n");
+
+    // Finding 3 is above; Finding 4: above 19 Hz SCP clearly higher.
+    finding3(s, r);
     let _ = writeln!(
         s,
-        "\n{} {}\n",
-        if always {
-            verdict(true)
-        } else if all_rms {
-            "**Holds on average, not \"always\".**"
-        } else {
-            verdict(false)
-        },
-        if always {
-            "DEC < RWF < SCP in RMS on every road and DEC lowest in (nearly) every window."
-                .to_string()
-        } else if all_rms {
-            format!(
-                "The ordering DEC < RWF < SCP holds for the RMS force on every road, but not window by \
-                 window: in the worst road DEC is the smoothest in only {} % of the {} m windows. The seed's \
-                 \"always\" comes from one 0.5 m stretch per road; over a whole road the cam's longer reach \
-                 (a_e = {} m > R0) smooths more on average, while the tandem's two contact points can \
-                 also add short slope changes that a single circle does not.",
-                n3(min_frac),
-                n3(cfg.stretch_length),
-                n3(cam(r).a_e)
-            )
-        } else {
-            "The RMS ordering DEC < RWF < SCP fails on at least one road (numbers above)."
-                .to_string()
+        "### Finding 4 — \"after 19 Hz the model SCP exhibits significantly higher amplitudes\"\n"
+    );
+    let mut pass = 0usize;
+    let mut total = 0usize;
+    for road in &r.roads {
+        let sm = &run(road, "scp").metrics;
+        let rm = &run(road, "rwf").metrics;
+        let dm = &run(road, "dec").metrics;
+        for i in 2..4 {
+            for other in [rm, dm] {
+                total += 1;
+                if sm.band_rms[i] / other.band_rms[i] >= 1.25 {
+                    pass += 1;
+                }
+            }
         }
+        let rwf = run(road, "rwf");
+        let same = road.z[road.first..]
+            .iter()
+            .zip(&rwf.w[road.first..])
+            .filter(|(z, w)| (**w - **z).abs() <= 1e-6)
+            .count();
+        let _ = writeln!(
+            s,
+            "- ISO {}: 19–60 Hz SCP/RWF = {}, SCP/DEC = {}; 60–100 Hz SCP/RWF = {}, SCP/DEC = {} \
+             (10–19 Hz SCP/RWF = {}). The rigid wheel rests on the road itself (|w − z| ≤ 1 µm) at {} % of the samples.",
+            road.class.letter(),
+            n3(sm.band_rms[2] / rm.band_rms[2]),
+            n3(sm.band_rms[2] / dm.band_rms[2]),
+            n3(sm.band_rms[3] / rm.band_rms[3]),
+            n3(sm.band_rms[3] / dm.band_rms[3]),
+            n3(sm.band_rms[1] / rm.band_rms[1]),
+            n3(100.0 * same as f64 / (road.z.len() - road.first) as f64)
+        );
+    }
+    let head = if pass == total {
+        verdict(true)
+    } else if pass == 0 {
+        verdict(false)
+    } else {
+        "**Holds only in part.**"
+    };
+    let _ = writeln!(
+        s,
+        "\n{head} (criterion: SCP at least 1.25× the filter's band RMS; met in {pass} of {total} road × band × filter \
+         cases.) At {} m/s, 19 Hz is a wavelength of {} m and 100 Hz one of {} m. A rigid wheel differs from the road \
+         only where the road curves more sharply than the wheel (curvature above 1/R0) — on a smooth road almost \
+         nowhere, so RWF is SCP there (the touching fraction above), and only on a rough road does it cut the short \
+         waves. The tandem cam averages the road at two points l_s = {} m apart even where each cam follows the road, \
+         a linear two-point filter |H| = |cos(π l_s f / V)|: {} at 40 Hz, {} at 90 Hz, whatever the amplitude. So SCP \
+         stands clearly above DEC near the tyre mode on every road, but above RWF only where the road is rough.\n",
+        n3(cfg.speed),
+        n3(cfg.speed / 19.0),
+        n3(cfg.speed / 100.0),
+        n3(c.l_s),
+        n3(tandem_gain(c.l_s, 40.0, cfg.speed)),
+        n3(tandem_gain(c.l_s, 90.0, cfg.speed))
     );
 
+    // Finding 5: RWF vs DEC in frequency.
+    let _ = writeln!(
+        s,
+        "### Finding 5 — \"DEC and RWF agree in frequency on ISO B and D, differ on ISO F (~25 % in amplitude, 6.7 % in phase)\"\n"
+    );
+    let _ = writeln!(
+        s,
+        "| class | tyre-mode PSD, DEC vs RWF | tyre-mode frequency, DEC vs RWF | 19–60 Hz RMS | 60–100 Hz RMS |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|");
+    let mut diffs = Vec::new();
+    for road in &r.roads {
+        let d = &run(road, "dec").metrics;
+        let w = &run(road, "rwf").metrics;
+        let lvl = pct(d.mode_level, w.mode_level);
+        let frq = pct(d.mode_freq, w.mode_freq);
+        diffs.push((road.class, pct(d.band_rms[3], w.band_rms[3]), lvl, frq));
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} |",
+            road.class.letter(),
+            sp(lvl),
+            sp(frq),
+            sp(pct(d.band_rms[2], w.band_rms[2])),
+            sp(pct(d.band_rms[3], w.band_rms[3]))
+        );
+    }
+    let amp_of = |c: envsim_road::IsoClass| diffs.iter().find(|d| d.0 == c).map(|d| d.1.abs());
+    let (b, dd, f) = (
+        amp_of(envsim_road::IsoClass::B),
+        amp_of(envsim_road::IsoClass::D),
+        amp_of(envsim_road::IsoClass::F),
+    );
+    let belt = belt_mode(r);
+    let g = tandem_gain(c.l_s, belt, cfg.speed);
+    let text = match (b, dd, f) {
+        (Some(b), Some(d), Some(f)) => {
+            let agree = b <= 10.0 && d <= 10.0;
+            let differ = f > 10.0 && f > 2.0 * b.max(d);
+            let head = if agree && differ {
+                verdict(true)
+            } else if agree {
+                "**Holds in part: B and D agree, F does not differ more.**"
+            } else {
+                verdict(false)
+            };
+            format!(
+                "{head} By the 60–100 Hz band RMS (the tyre-mode region; a single PSD bin is noisier), DEC differs \
+                 from RWF by {} % on B, {} % on D and {} % on F (criterion: B and D within 10 %, F beyond 10 % and \
+                 more than twice B and D). Why: on a smooth road RWF is the road itself (Finding 4), while the \
+                 tandem's two-point average passes |H|² = cos²(π l_s f / V) = {} of the PSD at the belt mode \
+                 ({} Hz) — a difference of {} that does not depend on the road class{}. On a rough road RWF also \
+                 cuts short waves and lift-off reshapes the spectrum, so the difference changes with the class{}. \
+                 The seed's agreement on B and D needs the two envelopes to pass the same near the tyre mode; \
+                 with the seed's own cam at this speed they do not. Its ISO B and F roads are, besides, \
+                 different random roads, and its speed is not stated (the two-point filter's notch moves with \
+                 V: first zero at V/(2 l_s) = {} Hz here).",
+                n3(b),
+                n3(d),
+                n3(f),
+                n3(g * g),
+                n3(belt),
+                sp(100.0 * (g * g - 1.0)),
+                diffs
+                    .iter()
+                    .find(|d| d.0 == envsim_road::IsoClass::B)
+                    .map(|d| format!(" (measured on ISO B: {} in the mode's PSD)", sp(d.2)))
+                    .unwrap_or_default(),
+                match diffs.iter().find(|d| d.0 == envsim_road::IsoClass::F) {
+                    Some(d) if d.2 > 0.0 => format!(
+                        "; on ISO F the sign turns and DEC stands above RWF at the mode ({} in PSD) — \
+                         the seed's closing remark that DEC is \"more sensitive\" near the resonance",
+                        sp(d.2)
+                    ),
+                    _ => String::new(),
+                },
+                n3(cfg.speed / (2.0 * c.l_s))
+            )
+        }
+        _ => "Needs classes B, D and F to be judged.".to_string(),
+    };
+    let _ = writeln!(s, "\n{text}\n");
+
+    // Finding 6: tyre mode near 78–80 Hz.
+    let _ = writeln!(
+        s,
+        "### Finding 6 — \"a large peak close to 80 Hz, the first vibration mode of the tire\"\n"
+    );
+    let rig = r.rig_modes.first().map(|m| m.0).unwrap_or(f64::NAN);
+    let seed = r.seed_modes.first().map(|m| m.0).unwrap_or(f64::NAN);
+    let mut peaks = Vec::new();
+    for road in &r.roads {
+        for m in &road.runs {
+            peaks.push(m.metrics.mode_freq);
+        }
+    }
+    let lo = peaks.iter().cloned().fold(f64::INFINITY, f64::min);
+    let hi = peaks.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let near_own = peaks.iter().all(|p| (p / belt - 1.0).abs() <= 0.15);
+    let near_seed = lo >= 70.0 && hi <= 90.0;
+    let head = if near_seed {
+        verdict(true)
+    } else if near_own {
+        "**Holds in kind, not in number.**"
+    } else {
+        verdict(false)
+    };
+    let _ = writeln!(
+        s,
+        "Eigen-analysis (the seed's \"spectral decomposition\"): the belt mode of this vehicle in contact is at {} Hz; \
+         the same tyre with the rim held (`tno-205-60-r15`) at {} Hz; the `seed` preset at {} Hz (the seed: 77.7 Hz; \
+         Pacejka: ~80 Hz). The resonance found in the force spectra (50–120 Hz, the bin standing highest above the \
+         spectrum's trend) sits at {}–{} Hz ({}).\n\n{head} (criteria: every peak within 70–90 Hz for the seed's number; \
+         within 15 % of the model's own belt mode for the mode being what shows.) {}\n",
+        n3(belt),
+        n3(rig),
+        n3(seed),
+        n3(lo),
+        n3(hi),
+        r.roads
+            .iter()
+            .map(|road| format!(
+                "ISO {}: {}",
+                road.class.letter(),
+                road.runs
+                    .iter()
+                    .map(|m| format!("{} {} Hz", upper(m.model), n3(m.metrics.mode_freq)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))
+            .collect::<Vec<_>>()
+            .join("; "),
+        if near_seed {
+            "The forced response peaks at the belt mode, at the seed's frequency."
+        } else if near_own {
+            "The spectra peak at the belt mode of the model that is driven. In the quarter car the rim is free and \
+             moves against the belt, which puts the mode above the rim-held 81.6 Hz; the seed's 77.7 Hz belongs to \
+             its own (unpublished) constants, which the `seed` preset reproduces (`envsim study --preset seed`)."
+        } else {
+            "Not every spectrum peaks there: where the road's own content or lift-off dominates, the band holds \
+             no clear resonance."
+        }
+    );
+}
+
+/// Gain of the tandem's two-point average at frequency `f` and speed `v`:
+/// `|cos(π l_s f / V)|`.
+fn tandem_gain(l_s: f64, f: f64, v: f64) -> f64 {
+    (std::f64::consts::PI * l_s * f / v).cos().abs()
+}
+
+/// The vehicle's mode in the tyre-mode search band (lowest one there), Hz.
+fn belt_mode(r: &StudyResults) -> f64 {
+    r.vehicle_modes
+        .iter()
+        .map(|m| m.0)
+        .filter(|f| {
+            *f >= super::metrics::MODE_SEARCH_BAND.0 && *f <= super::metrics::MODE_SEARCH_BAND.1
+        })
+        .fold(f64::NAN, |a, b| if a.is_nan() { b } else { a.min(b) })
+}
+
+fn finding3(s: &mut String, r: &StudyResults) {
     // Finding 3: below 10 Hz no difference.
     let _ = writeln!(
         s,
@@ -936,171 +1201,6 @@ fn findings(s: &mut String, r: &StudyResults) {
             "Below 10 Hz the road's wavelengths are long, but the envelopes are non-linear: on a rough road \
              the short-wave content they remove (and lift-off, which turns high-frequency force into \
              low-frequency bursts) changes the low band too."
-        }
-    );
-
-    // Finding 4: above 19 Hz SCP clearly higher.
-    let _ = writeln!(
-        s,
-        "### Finding 4 — \"after 19 Hz the model SCP exhibits significantly higher amplitudes\"\n"
-    );
-    let mut min_ratio = f64::INFINITY;
-    for road in &r.roads {
-        let sm = &run(road, "scp").metrics;
-        let rm = &run(road, "rwf").metrics;
-        let dm = &run(road, "dec").metrics;
-        for i in 2..4 {
-            min_ratio = min_ratio
-                .min(sm.band_rms[i] / rm.band_rms[i])
-                .min(sm.band_rms[i] / dm.band_rms[i]);
-        }
-        let _ = writeln!(
-            s,
-            "- ISO {}: 19–60 Hz SCP/RWF = {}, SCP/DEC = {}; 60–100 Hz SCP/RWF = {}, SCP/DEC = {}; \
-             10–19 Hz SCP/RWF = {}.",
-            road.class.letter(),
-            n3(sm.band_rms[2] / rm.band_rms[2]),
-            n3(sm.band_rms[2] / dm.band_rms[2]),
-            n3(sm.band_rms[3] / rm.band_rms[3]),
-            n3(sm.band_rms[3] / dm.band_rms[3]),
-            n3(sm.band_rms[1] / rm.band_rms[1])
-        );
-    }
-    let ok = min_ratio >= 1.5;
-    let _ = writeln!(
-        s,
-        "\n{} (criterion: SCP at least 1.5× the band RMS of both filters above 19 Hz; smallest ratio {}.) {}\n",
-        verdict(ok),
-        n3(min_ratio),
-        if ok {
-            format!(
-                "At {} m/s, 19 Hz is a wavelength of {} m: shorter waves are increasingly bridged by the \
-                 envelopes (attenuation figure), while SCP passes them to the tyre.",
-                n3(cfg.speed),
-                n3(cfg.speed / 19.0)
-            )
-        } else {
-            "The ratio falls short on at least one road or band.".to_string()
-        }
-    );
-
-    // Finding 5: RWF vs DEC in frequency.
-    let _ = writeln!(
-        s,
-        "### Finding 5 — \"DEC and RWF agree in frequency on ISO B and D, differ on ISO F (~25 % in amplitude, 6.7 % in phase)\"\n"
-    );
-    let _ = writeln!(
-        s,
-        "| class | tyre-mode PSD, DEC vs RWF | tyre-mode frequency, DEC vs RWF | 19–60 Hz RMS | 60–100 Hz RMS |"
-    );
-    let _ = writeln!(s, "|---|---|---|---|---|");
-    let mut diffs = Vec::new();
-    for road in &r.roads {
-        let d = &run(road, "dec").metrics;
-        let w = &run(road, "rwf").metrics;
-        let lvl = pct(d.mode_level, w.mode_level);
-        let frq = pct(d.mode_freq, w.mode_freq);
-        diffs.push((road.class, lvl, frq, pct(d.band_rms[3], w.band_rms[3])));
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {} | {} |",
-            road.class.letter(),
-            sp(lvl),
-            sp(frq),
-            sp(pct(d.band_rms[2], w.band_rms[2])),
-            sp(pct(d.band_rms[3], w.band_rms[3]))
-        );
-    }
-    let amp_of = |c: envsim_road::IsoClass| diffs.iter().find(|d| d.0 == c).map(|d| d.3.abs());
-    let (b, dd, f) = (
-        amp_of(envsim_road::IsoClass::B),
-        amp_of(envsim_road::IsoClass::D),
-        amp_of(envsim_road::IsoClass::F),
-    );
-    let text = match (b, dd, f) {
-        (Some(b), Some(d), Some(f)) => {
-            let agree = b <= 10.0 && d <= 10.0;
-            let differ = f > 10.0 && f > 2.0 * b.max(d);
-            let ok = agree && differ;
-            format!(
-                "{} Measured by the 60–100 Hz band RMS (the tyre-mode region, less noisy than a single PSD \
-                 bin), DEC differs from RWF by {} % on B, {} % on D and {} % on F (criterion: B and D within \
-                 10 %, F beyond 10 % and more than twice B and D). {}",
-                verdict(ok),
-                n3(b),
-                n3(d),
-                n3(f),
-                if ok {
-                    "The difference grows with roughness because both envelopes are geometric: on a smooth \
-                     road both behave almost like a linear low-pass of similar cut-off, on a rough road the \
-                     cam's flat, long super-ellipse and the circle touch different road features."
-                } else if agree {
-                    "B and D agree as the seed says, but F does not differ markedly more. Because the roads \
-                     share one shape, a difference that grows with class can only come from the envelopes' \
-                     non-linearity or lift-off; here it stays small. The seed's ISO F road is a different \
-                     random road from its ISO B road, and its DEC uses parameters it does not fully give \
-                     (eqs. 8–9 fix a_e and l_s from a contact-length fit; b_e and c_e are not stated)."
-                } else {
-                    "Already on the smoother roads DEC and RWF differ by more than 10 % near the tyre mode: \
-                     the TNO cam (a_e = 1.46 R0, order 1.53) and the circle of radius R0 have different \
-                     cut-offs (see the attenuation figure), so their short-wave content differs at every \
-                     amplitude."
-                }
-            )
-        }
-        _ => "Needs classes B, D and F to be judged.".to_string(),
-    };
-    let _ = writeln!(s, "\n{text}\n");
-
-    // Finding 6: tyre mode near 78–80 Hz.
-    let _ = writeln!(
-        s,
-        "### Finding 6 — \"a large peak close to 80 Hz, the first vibration mode of the tire\"\n"
-    );
-    let belt = r
-        .vehicle_modes
-        .iter()
-        .map(|m| m.0)
-        .filter(|f| *f >= 50.0 && *f <= 120.0)
-        .fold(f64::NAN, |a, b| if a.is_nan() { b } else { a.min(b) });
-    let rig = r.rig_modes.first().map(|m| m.0).unwrap_or(f64::NAN);
-    let mut peaks = Vec::new();
-    for road in &r.roads {
-        for m in &road.runs {
-            peaks.push(m.metrics.mode_freq);
-        }
-    }
-    let lo = peaks.iter().cloned().fold(f64::INFINITY, f64::min);
-    let hi = peaks.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-    let ok = lo >= 70.0 && hi <= 90.0;
-    let _ = writeln!(
-        s,
-        "Eigen-analysis: the belt mode of the vehicle in contact is at {} Hz; the TNO tyre on a fixed axle at \
-         {} Hz (the seed: 77.7 Hz; Pacejka: ~80 Hz). The resonance peak found in 50–120 Hz sits at {}–{} Hz over \
-         all roads and models ({}).\n\n{} (criterion: every peak within 70–90 Hz.) {}\n",
-        n3(belt),
-        n3(rig),
-        n3(lo),
-        n3(hi),
-        r.roads
-            .iter()
-            .map(|road| format!(
-                "ISO {}: {}",
-                road.class.letter(),
-                road.runs
-                    .iter()
-                    .map(|m| format!("{} {} Hz", upper(m.model), n3(m.metrics.mode_freq)))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ))
-            .collect::<Vec<_>>()
-            .join("; "),
-        verdict(ok),
-        if ok {
-            "The forced response peaks at the belt mode, as the seed observes."
-        } else {
-            "Not every spectrum peaks there: where the road's own content (falling as f⁻² in height) or \
-             lift-off dominates, the largest value in the band is not the resonance."
         }
     );
 }

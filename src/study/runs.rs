@@ -82,6 +82,8 @@ pub struct StudyResults {
     pub vehicle_modes: Vec<(f64, f64)>,
     /// The same for the tyre on a fixed axle (`tno-205-60-r15` preset).
     pub rig_modes: Vec<(f64, f64)>,
+    /// The same for the `seed` preset (the seed paper's structure).
+    pub seed_modes: Vec<(f64, f64)>,
     /// The step verification.
     pub step: StepRun,
     /// Attenuation on sine roads, per model, amplitude and wavelength.
@@ -99,7 +101,7 @@ fn modes_of(p: &envsim_ringmodel::TyreParams) -> Result<Vec<(f64, f64)>, Error> 
         .collect())
 }
 
-/// Runs the whole study (no files written; see [`super::write`]).
+/// Runs the whole study (no files written; see [`super::write()`]).
 pub fn compute(
     cfg: &StudyConfig,
     progress: &mut dyn FnMut(&Progress),
@@ -119,6 +121,7 @@ pub fn compute(
     tick("modes".into(), &mut done);
     let vehicle_modes = modes_of(&cfg.vehicle)?;
     let rig_modes = modes_of(&envsim_ringmodel::TyreParams::tno_205_60_r15())?;
+    let seed_modes = modes_of(&envsim_ringmodel::TyreParams::seed())?;
 
     tick("step".into(), &mut done);
     let step = step_run(cfg, f_static)?;
@@ -189,6 +192,7 @@ pub fn compute(
         static_load: f_static,
         vehicle_modes,
         rig_modes,
+        seed_modes,
         step,
         attenuation,
         roads,
