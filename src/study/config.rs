@@ -91,7 +91,7 @@ pub struct StudyConfig {
     pub verify_dx: f64,
     /// Amplitudes of the verification sine roads, m (default 1, 5 and 20 mm).
     pub sine_amplitudes: Vec<f64>,
-    /// Wavelengths of the verification sine roads, m (default 25 values
+    /// Wavelengths of the verification sine roads, m (default 41 values
     /// log-spaced from 0.05 to 10 m).
     pub sine_wavelengths: Vec<f64>,
 }
@@ -113,7 +113,7 @@ impl Default for StudyConfig {
             step_height: 0.01,
             verify_dx: 0.001,
             sine_amplitudes: vec![0.001, 0.005, 0.02],
-            sine_wavelengths: log_space(0.05, 10.0, 25),
+            sine_wavelengths: log_space(0.05, 10.0, 41),
         }
     }
 }

@@ -202,8 +202,17 @@ impl LinePlot {
                         .draw_series(LineSeries::new(pts, style))
                         .map_err(|e| err(e.to_string()))?
                 };
+                let (w, dashed) = (s.width.max(2), s.dashed);
                 anno.label(s.name.as_str()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(3))
+                    let st = color.stroke_width(w);
+                    let (a, b) = if dashed {
+                        ((0, 9), (14, 22))
+                    } else {
+                        ((0, 11), (11, 22))
+                    };
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(a.0, 0), (a.1, 0)], st)
+                        + PathElement::new(vec![(b.0, 0), (b.1, 0)], st)
                 });
             }
             for m in &self.markers {

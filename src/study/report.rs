@@ -459,6 +459,15 @@ pub(crate) fn figures(r: &StudyResults) -> Result<Vec<(String, String)>, Error> 
     p.y_log = true;
     for m in &st.runs {
         p.line(&upper(m.model), color(m.model), psd_points(m));
+        p.markers.push(Marker {
+            at: (m.metrics.mode_freq, m.metrics.mode_level),
+            label: format!(
+                "{} {} Hz",
+                upper(m.model),
+                format_sig(m.metrics.mode_freq, 3)
+            ),
+            color: color(m.model),
+        });
     }
     out.push(("step_force_psd".to_string(), p.to_svg(W, H)?));
 
@@ -568,16 +577,20 @@ pub(crate) fn markdown(r: &StudyResults, _tables: &[Table]) -> String {
     let _ = writeln!(
         s,
         "- Envelopes: SCP (`w = z`); RWF with the TNO 205/60 R15 free radius R0 = 0.3135 m; DEC with \
-         {} (a_e = {} m, b_e = {} m, c_e = {}, l_s = {} m). On small features the two cams, l_s apart, \
+         {}: a_e = {} m, b_e = {} m, c_e = {}, l_s = {} m ({}). On small features the two cams, l_s apart, \
          average the road at two points: a comb filter with its first zero at V/(2 l_s) = {} Hz.",
         match cfg.cam {
-            super::config::CamChoice::Paper => "the seed paper's own cam (its eqs. 8, 9, 13 at Fz = 2500 N, ζ = 0.7; b_e, c_e, which it leaves open, from the TNO file) — `--cam tno` selects the MF-Swift cam of the TNO 205/60 R15 at the static load".to_string(),
-            super::config::CamChoice::Tno => format!("the TNO 205/60 R15 MF-Swift cam at the static load {} N — `--cam paper` selects the seed paper's own", n3(r.static_load)),
+            super::config::CamChoice::Paper => "the seed paper's own cam (its eqs. 8, 9, 13 at Fz = 2500 N, ζ = 0.7; b_e and c_e, which it leaves open, from the TNO file)".to_string(),
+            super::config::CamChoice::Tno => format!("the TNO 205/60 R15 MF-Swift cam at the static load {} N", n3(r.static_load)),
         },
         n3(cam(r).a_e),
         n3(cam(r).b_e),
         n3(cam(r).c_e),
         n3(cam(r).l_s),
+        match cfg.cam {
+            super::config::CamChoice::Paper => "`--cam tno` selects the MF-Swift cam",
+            super::config::CamChoice::Tno => "`--cam paper` selects the seed's own",
+        },
         n3(cfg.speed / (2.0 * cam(r).l_s))
     );
     let _ = writeln!(
@@ -720,11 +733,16 @@ fn verification(s: &mut String, r: &StudyResults) {
         "![Attenuation](figures/attenuation.svg)\n\n\
          Attenuation = (max w − min w)/(2A) on sine roads, away from the ends. The envelopes pass \
          long waves and cut short ones; being geometric (non-linear) filters, they cut more of a \
-         larger amplitude. Wavelength at which the amplitude is halved:\n"
+         larger amplitude. On small amplitudes each cam follows the road and the tandem is a two-point \
+         average, |cos(π l_s / λ)|: a notch at λ = 2 l_s = {} m, and back to nearly 1 at λ = l_s = {} m — \
+         which is why DEC passes more than RWF at the shortest wavelengths. Wavelength at which the \
+         attenuation rises through one half:\n",
+        n3(2.0 * cam(r).l_s),
+        n3(cam(r).l_s)
     );
     let _ = writeln!(
         s,
-        "| model | A [mm] | attenuation 0.5 at wavelength [m] | attenuation at the shortest wavelength ({} m) |",
+        "| model | A [mm] | attenuation rises through 0.5 at wavelength [m] | attenuation at the shortest wavelength ({} m) |",
         n3(cfg.sine_wavelengths[0])
     );
     let _ = writeln!(s, "|---|---|---|---|");
