@@ -1,0 +1,117 @@
+"""`envsim filter` end to end on a large CSV, against pandas + scipy.
+
+* 3e6-row x,z CSV (ISO 8608 class D at 1 mm, 6 decimals as a profilometer
+  writes): `envsim filter big.csv --model rwf -o out.csv` against pandas
+  read_csv + scipy grey_dilation (+ np.gradient for beta) + DataFrame.to_csv.
+  Target: >= 5x.
+* `--model rwf` vs `--model scp` on the same file: the filter must not be the
+  bottleneck. Target: rwf <= 1.5x scp, i.e. the printed ratio >= 0.67.
+* Peak RSS (os.wait4 on the child) at 1e6 vs 3e6 rows: must not grow with the
+  file (the ratio column is RSS(1e6) / RSS(3e6); the "ms" columns show MB).
+
+The binary is $ENVSIM_BIN, or target/release/envsim of this checkout.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from scipy_cmp.envelope import iso_road, scipy_rwf
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def envsim_bin() -> str:
+    b = os.environ.get("ENVSIM_BIN") or str(REPO / "target" / "release" / "envsim")
+    if not Path(b).exists():
+        raise SystemExit(f"envsim binary not found at {b}: cargo build --release, or set ENVSIM_BIN")
+    return b
+
+
+def write_csv(path: Path, n: int, dx: float) -> None:
+    z = iso_road(n, dx)
+    x = np.arange(n) * dx
+    with open(path, "w") as f:
+        f.write("x,z\n")
+        # Chunked to keep the generator's own memory small.
+        for s in range(0, n, 500_000):
+            block = np.column_stack([x[s : s + 500_000], z[s : s + 500_000]])
+            np.savetxt(f, block, fmt=["%.3f", "%.6f"], delimiter=",")
+
+
+def run_child(args: list[str]) -> tuple[float, float]:
+    """Wall time (s) and peak RSS (MB) of one run.
+
+    The RSS comes from /usr/bin/time -f %M when present (a child forked from
+    this big Python process would report the parent's pages in ru_maxrss).
+    """
+    with tempfile.NamedTemporaryFile("r", suffix=".rss") as rss:
+        cmd = (["/usr/bin/time", "-f", "%M", "-o", rss.name] if Path("/usr/bin/time").exists() else []) + args
+        t0 = time.perf_counter()
+        p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        dt = time.perf_counter() - t0
+        if p.returncode != 0:
+            raise SystemExit(f"{' '.join(args)} failed: {p.stderr.decode()}")
+        text = Path(rss.name).read_text().strip().splitlines()
+        kb = float(text[-1]) if text else float("nan")
+    return dt, kb / 1024.0
+
+
+def best(fn, repeat: int = 3):
+    out = [fn() for _ in range(repeat)]
+    return min(o[0] for o in out), max(o[1] for o in out)
+
+
+def run(report, quick: bool = False) -> None:
+    import pandas as pd
+
+    exe = envsim_bin()
+    n_big = 300_000 if quick else 3_000_000
+    n_small = n_big // 3
+    dx = 0.001
+    with tempfile.TemporaryDirectory() as d:
+        big, small, out = Path(d) / "big.csv", Path(d) / "small.csv", Path(d) / "out.csv"
+        write_csv(big, n_big, dx)
+        write_csv(small, n_small, dx)
+
+        _, rss_small = best(lambda: run_child([exe, "filter", str(small), "--model", "rwf", "-o", str(out)]))
+        t_scp, _ = best(lambda: run_child([exe, "filter", str(big), "--model", "scp", "-o", str(out)]))
+        t_dec, _ = best(lambda: run_child([exe, "filter", str(big), "--model", "dec", "-o", str(out)]))
+        t_rwf, rss_big = best(lambda: run_child([exe, "filter", str(big), "--model", "rwf", "-o", str(out)]))
+
+        # Same numbers as the reference (spot check of w on the envsim output).
+        env_out = pd.read_csv(out)
+
+        def reference() -> None:
+            df = pd.read_csv(big)
+            z = df["z"].to_numpy()
+            w = scipy_rwf(z, dx, 0.3135)
+            df["w"] = w
+            df["beta"] = np.gradient(w, dx)
+            df.to_csv(Path(d) / "ref.csv", index=False)
+
+        t0 = time.perf_counter()
+        reference()
+        t_ref = time.perf_counter() - t0
+        # A second run only for the short case (the reference is slow).
+        if quick:
+            t0 = time.perf_counter()
+            reference()
+            t_ref = min(t_ref, time.perf_counter() - t0)
+        ref = pd.read_csv(Path(d) / "ref.csv")
+        rwf_out = subprocess.run([exe, "filter", str(big), "--model", "rwf"], check=True, capture_output=True).stdout
+        got = np.loadtxt(rwf_out.decode().splitlines()[1:1001], delimiter=",")
+        assert np.allclose(got[:, 2], ref["w"].to_numpy()[:1000], rtol=0, atol=1e-12), "CLI w differs from scipy"
+        assert len(env_out) == n_big
+
+    report.row("cli", f"filter --model rwf, {n_big:.0e} rows CSV", t_rwf, "pandas+scipy+to_csv", t_ref, ">= 5x")
+    report.row("cli", f"filter --model dec, {n_big:.0e} rows CSV", t_dec, "pandas+scipy rwf+to_csv", t_ref, "(info)")
+    report.row("cli", "rwf cost vs scp (same file)", t_rwf, "envsim filter --model scp", t_scp, ">= 0.67x (rwf <= 1.5x scp)")
+    report.row("cli", f"peak RSS MB: {n_big:.0e} rows (vs {n_small:.0e})", rss_big / 1e3, f"RSS MB at {n_small:.0e} rows",
+               rss_small / 1e3, "~1.0x (bounded)")
