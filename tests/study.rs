@@ -305,6 +305,12 @@ fn attenuation_and_step_match_brute_force_and_geometry() {
     let first = r.step.x[rwf.w.iter().position(|&v| v > 1e-4 * h).unwrap()];
     let exact = -(2.0 * R0 * h - h * h).sqrt();
     assert!((first - exact).abs() <= 2.0 * dx, "{first} vs {exact}");
+    // Two integrators of different order agree on the hardest run (F, SCP).
+    let ic = &r.integrator_check;
+    assert_eq!(ic.names, ["rk4", "implicit"]);
+    assert_eq!(ic.class, IsoClass::F);
+    assert!((ic.rms_dyn[1] / ic.rms_dyn[0] - 1.0).abs() < 1e-3, "{ic:?}");
+    assert!((ic.max[1] / ic.max[0] - 1.0).abs() < 1e-2, "{ic:?}");
     // SCP's force over the step has the sharpest excursion.
     let peak = |m: &str| {
         r.step

@@ -203,6 +203,7 @@ def study(
     seeds: int | Sequence[int] | None = None,
     params: str | os.PathLike[str] | dict[str, Any] | None = None,
     cam: str | None = None,
+    integrator: str | None = None,
     lead_in: float | None = None,
     stretch_start: float | None = None,
     nperseg: int | None = None,

@@ -43,6 +43,32 @@ impl std::str::FromStr for CamChoice {
     }
 }
 
+/// The integrator of the study's runs (fixed step `dx / V`; the exact
+/// integrator does not apply: the runs have slopes and lift-off).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StudyIntegrator {
+    /// Classic RK4 (explicit); refused beyond its stability limit.
+    Rk4,
+    /// Trapezoidal / Newmark average acceleration (A-stable), lift-off
+    /// resolved inside the step.
+    Implicit,
+}
+
+impl std::str::FromStr for StudyIntegrator {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self, Error> {
+        match s.to_ascii_lowercase().as_str() {
+            "rk4" => Ok(StudyIntegrator::Rk4),
+            "implicit" | "trapezoidal" | "newmark" => Ok(StudyIntegrator::Implicit),
+            _ => Err(Error::Config {
+                field: "integrator",
+                reason: format!("'{s}' is not an integrator of the study (rk4 or implicit)"),
+            }),
+        }
+    }
+}
+
 /// What the study runs, with documented defaults ([`StudyConfig::default`]).
 ///
 /// The defaults reproduce the committed `docs/study` exactly.
@@ -72,6 +98,8 @@ pub struct StudyConfig {
     /// window long, and the start-up transient of the tyre and wheel modes,
     /// 10 Hz and above, are gone by then).
     pub lead_in: f64,
+    /// The integrator (default RK4, one step per road sample).
+    pub integrator: StudyIntegrator,
     /// The DEC cam (default [`CamChoice::Paper`], the seed's own, since the
     /// findings checked are the seed's).
     pub cam: CamChoice,
@@ -107,6 +135,7 @@ impl Default for StudyConfig {
             vehicle: TyreParams::quarter_car(),
             lead_in: 10.0,
             cam: CamChoice::Paper,
+            integrator: StudyIntegrator::Rk4,
             stretch_start: 100.0,
             stretch_length: 0.5,
             nperseg: 4096,

@@ -1,11 +1,13 @@
 //! The calls into the library crates: envelope, ring model, spectra, roads.
 
 use envsim_envelope::{CamParams, Envelope, Filtered, Model, R0};
-use envsim_ringmodel::{Model as RingModel, RoadSample, SimOptions, Simulator, TyreParams};
+use envsim_ringmodel::{
+    Integrator, Model as RingModel, RoadSample, SimOptions, Simulator, TyreParams,
+};
 use envsim_spectral::{Spectrum, WelchConfig, welch};
 
 use super::Error;
-use super::config::CamChoice;
+use super::config::{CamChoice, StudyIntegrator};
 
 /// The envelope models of the study, in the order of every table and figure.
 pub const MODELS: [&str; 3] = ["scp", "rwf", "dec"];
@@ -37,16 +39,22 @@ pub(crate) fn filter(model: &Model, z: &[f64], dx: f64) -> Result<Filtered, Erro
 
 /// The contact force of `vehicle` driven over the effective road `(w, beta)`
 /// (spacing `dx`) at `speed`, one sample per road sample (`dt = dx / V`),
-/// classic RK4, starting at rest in static equilibrium on the first sample.
+/// with `integrator`, starting at rest in static equilibrium on the first sample.
 pub(crate) fn simulate(
     vehicle: &TyreParams,
     w: &[f64],
     beta: &[f64],
     dx: f64,
     speed: f64,
+    integrator: StudyIntegrator,
 ) -> Result<Vec<f64>, Error> {
     let model = RingModel::new(vehicle)?;
-    let mut sim = Simulator::new(model, &SimOptions::new(dx, speed))?;
+    let integrator = match integrator {
+        StudyIntegrator::Rk4 => Integrator::Rk4,
+        StudyIntegrator::Implicit => Integrator::Implicit,
+    };
+    let opts = SimOptions::new(dx, speed).with_integrator(integrator);
+    let mut sim = Simulator::new(model, &opts)?;
     let mut fz = Vec::with_capacity(w.len());
     for (&w, &beta) in w.iter().zip(beta) {
         fz.push(sim.push(RoadSample { w, beta })?.fz);

@@ -35,10 +35,12 @@ pub mod table;
 
 use std::path::{Path, PathBuf};
 
-pub use config::{CamChoice, StudyConfig};
+pub use config::{CamChoice, StudyConfig, StudyIntegrator};
 pub use engine::{MODELS, cam_params, envelope_model};
 pub use metrics::ForceMetrics;
-pub use runs::{AttenuationPoint, ModelRun, RoadRun, StepRun, StudyResults, compute};
+pub use runs::{
+    AttenuationPoint, IntegratorCheck, ModelRun, RoadRun, StepRun, StudyResults, compute,
+};
 
 /// Errors of the study.
 #[derive(Debug, thiserror::Error)]

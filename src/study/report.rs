@@ -597,12 +597,16 @@ pub(crate) fn markdown(r: &StudyResults, _tables: &[Table]) -> String {
         s,
         "- Vehicle: the `{}` parameter set with lift-off (the contact pushes, never pulls), static \
          contact load {} N, driven at V = {} m/s ({} km/h); the force is sampled at V/dx = {} Hz \
-         (RK4, one step per road sample). Its modes in contact: {}.",
+         ({}, one step per road sample). Its modes in contact: {}.",
         cfg.vehicle.name,
         n3(r.static_load),
         n3(cfg.speed),
         n3(cfg.speed * 3.6),
         n3(cfg.fs()),
+        match cfg.integrator {
+            super::config::StudyIntegrator::Rk4 => "RK4",
+            super::config::StudyIntegrator::Implicit => "implicit trapezoidal",
+        },
         r.vehicle_modes
             .iter()
             .map(|(f, z)| format!("{} Hz (ζ = {})", n3(*f), format_sig(*z, 2)))
@@ -727,6 +731,26 @@ fn verification(s: &mut String, r: &StudyResults) {
         n3(slope),
         n3(slope.atan().to_degrees()),
         n3(slope.atan().cos())
+    );
+    let ic = &r.integrator_check;
+    let _ = writeln!(
+        s,
+        "Integration check: the hardest run of the study (ISO {} with SCP: sharpest input, most lift-off) \
+         repeated with the other integrator: dynamic RMS {} N ({}) vs {} N ({}), {}; maximum {} N vs {} N, {}; \
+         lift-off {} s vs {} s. The step dx/V = {} ms resolves the tyre mode with about {} steps per period.\n",
+        ic.class.letter(),
+        format_sig(ic.rms_dyn[0], 6),
+        ic.names[0],
+        format_sig(ic.rms_dyn[1], 6),
+        ic.names[1],
+        sp(pct(ic.rms_dyn[1], ic.rms_dyn[0])),
+        format_sig(ic.max[0], 6),
+        format_sig(ic.max[1], 6),
+        sp(pct(ic.max[1], ic.max[0])),
+        n3(ic.liftoff[0]),
+        n3(ic.liftoff[1]),
+        n3(1e3 * cfg.dx / cfg.speed),
+        n3(cfg.speed / cfg.dx / belt_mode(r))
     );
     let _ = writeln!(
         s,

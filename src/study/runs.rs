@@ -71,6 +71,21 @@ pub struct RoadRun {
     pub first: usize,
 }
 
+/// The same run with both integrators.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IntegratorCheck {
+    /// The road's class.
+    pub class: IsoClass,
+    /// Name of the configured integrator and of the other one.
+    pub names: [&'static str; 2],
+    /// RMS of the dynamic contact force with each, N.
+    pub rms_dyn: [f64; 2],
+    /// Largest contact force with each, N.
+    pub max: [f64; 2],
+    /// Lift-off time with each, s.
+    pub liftoff: [f64; 2],
+}
+
 /// Everything the study computed.
 #[derive(Debug, Clone)]
 pub struct StudyResults {
@@ -90,6 +105,10 @@ pub struct StudyResults {
     pub attenuation: Vec<AttenuationPoint>,
     /// The ISO roads, in the order of [`StudyConfig::classes`].
     pub roads: Vec<RoadRun>,
+    /// Integration check on the last (roughest) road with SCP, the hardest
+    /// case (sharpest input, most lift-off): the contact force's dynamic RMS
+    /// and maximum with the configured integrator and with the other one.
+    pub integrator_check: IntegratorCheck,
 }
 
 fn modes_of(p: &envsim_ringmodel::TyreParams) -> Result<Vec<(f64, f64)>, Error> {
@@ -107,7 +126,7 @@ pub fn compute(
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<StudyResults, Error> {
     cfg.validate()?;
-    let total = 2 + cfg.sine_wavelengths.len() + cfg.classes.len() * MODELS.len();
+    let total = 3 + cfg.sine_wavelengths.len() + cfg.classes.len() * MODELS.len();
     let mut done = 0usize;
     let mut tick = |stage: String, done: &mut usize| {
         progress(&Progress {
@@ -158,7 +177,14 @@ pub fn compute(
             );
             let model = engine::envelope_model(name, f_static, cfg.cam);
             let eff = engine::filter(&model, &z, cfg.dx)?;
-            let fz = engine::simulate(&cfg.vehicle, &eff.w, &eff.beta, cfg.dx, cfg.speed)?;
+            let fz = engine::simulate(
+                &cfg.vehicle,
+                &eff.w,
+                &eff.beta,
+                cfg.dx,
+                cfg.speed,
+                cfg.integrator,
+            )?;
             let tail = &fz[first..];
             let psd = engine::psd(tail, cfg.fs(), cfg.nperseg)?;
             let metrics = ForceMetrics::new(tail, cfg.dx / cfg.speed, f_static, &psd)?;
@@ -182,6 +208,14 @@ pub fn compute(
             first,
         });
     }
+    tick("integrator check".into(), &mut done);
+    let integrator_check = integrator_check(
+        cfg,
+        roads.last().ok_or(Error::Config {
+            field: "classes",
+            reason: "at least one ISO 8608 class is needed".into(),
+        })?,
+    )?;
     progress(&Progress {
         done: total,
         total,
@@ -196,6 +230,31 @@ pub fn compute(
         step,
         attenuation,
         roads,
+        integrator_check,
+    })
+}
+
+fn integrator_check(cfg: &StudyConfig, road: &RoadRun) -> Result<IntegratorCheck, Error> {
+    use super::config::StudyIntegrator::{Implicit, Rk4};
+    let other = match cfg.integrator {
+        Rk4 => Implicit,
+        Implicit => Rk4,
+    };
+    let name = |i| match i {
+        Rk4 => "rk4",
+        Implicit => "implicit",
+    };
+    let scp = &road.runs[0];
+    let fz = engine::simulate(&cfg.vehicle, &scp.w, &scp.beta, cfg.dx, cfg.speed, other)?;
+    let tail = &fz[road.first..];
+    let psd = engine::psd(tail, cfg.fs(), cfg.nperseg)?;
+    let m = ForceMetrics::new(tail, cfg.dx / cfg.speed, scp.metrics.f_static, &psd)?;
+    Ok(IntegratorCheck {
+        class: road.class,
+        names: [name(cfg.integrator), name(other)],
+        rms_dyn: [scp.metrics.rms_dyn, m.rms_dyn],
+        max: [scp.metrics.max, m.max],
+        liftoff: [scp.metrics.liftoff_time, m.liftoff_time],
     })
 }
 
@@ -217,7 +276,14 @@ fn step_run(cfg: &StudyConfig, f_static: f64) -> Result<StepRun, Error> {
     for name in MODELS {
         let model = engine::envelope_model(name, f_static, cfg.cam);
         let eff = engine::filter(&model, &z, dx)?;
-        let fz = engine::simulate(&cfg.vehicle, &eff.w, &eff.beta, dx, cfg.speed)?;
+        let fz = engine::simulate(
+            &cfg.vehicle,
+            &eff.w,
+            &eff.beta,
+            dx,
+            cfg.speed,
+            cfg.integrator,
+        )?;
         let dynamic: Vec<f64> = fz.iter().map(|f| f - f_static).collect();
         let psd = periodogram(&dynamic, fs, &PeriodogramConfig::default())?;
         let metrics = ForceMetrics::new(&fz, dx / cfg.speed, f_static, &psd)?;

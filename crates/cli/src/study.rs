@@ -56,6 +56,9 @@ pub struct StudyArgs {
     /// DEC cam parameterisation: paper (the seed's eqs. 8, 9, 13) or tno (MF-Swift, at the static load).
     #[arg(long, default_value = "paper")]
     cam: String,
+    /// Integrator: rk4 or implicit (trapezoidal; for stiff custom parameters).
+    #[arg(long, default_value = "rk4")]
+    integrator: String,
     /// Vehicle parameter preset (tno-205-60-r15, quarter-car, seed).
     #[arg(long, default_value = "quarter-car", conflicts_with = "params")]
     preset: String,
@@ -91,8 +94,13 @@ fn config(a: &StudyArgs) -> Result<StudyConfig> {
         .cam
         .parse()
         .map_err(|e: study::Error| UsageError(e.to_string()))?;
+    let integrator: study::StudyIntegrator = a
+        .integrator
+        .parse()
+        .map_err(|e: study::Error| UsageError(e.to_string()))?;
     Ok(StudyConfig {
         cam,
+        integrator,
         speed: a.speed,
         length: pick(a.length, d.length, base.length),
         dx: a.dx,

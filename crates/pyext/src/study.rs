@@ -7,7 +7,9 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
 use envsim::ringmodel::TyreParams;
-use envsim::study::{CamChoice, Error as StudyError, StudyConfig, config::parse_classes, run};
+use envsim::study::{
+    CamChoice, Error as StudyError, StudyConfig, StudyIntegrator, config::parse_classes, run,
+};
 
 use crate::error::bad_input;
 
@@ -70,7 +72,7 @@ fn vehicle(params: Option<&Bound<'_, PyAny>>) -> PyResult<TyreParams> {
 /// paths. The GIL is released while the study runs.
 #[pyfunction(name = "study")]
 #[pyo3(signature = (out_dir, *, speed=None, length=None, dx=None, classes=None, seeds=None,
-    params=None, cam=None, lead_in=None, stretch_start=None, nperseg=None, step_height=None,
+    params=None, cam=None, integrator=None, lead_in=None, stretch_start=None, nperseg=None, step_height=None,
     reduced=false))]
 #[allow(clippy::too_many_arguments)]
 fn study_py(
@@ -83,6 +85,7 @@ fn study_py(
     seeds: Option<&Bound<'_, PyAny>>,
     params: Option<&Bound<'_, PyAny>>,
     cam: Option<&str>,
+    integrator: Option<&str>,
     lead_in: Option<f64>,
     stretch_start: Option<f64>,
     nperseg: Option<usize>,
@@ -114,6 +117,9 @@ fn study_py(
     }
     if let Some(v) = step_height {
         cfg.step_height = v;
+    }
+    if let Some(i) = integrator {
+        cfg.integrator = i.parse::<StudyIntegrator>().map_err(to_py)?;
     }
     if let Some(c) = cam {
         cfg.cam = c.parse::<CamChoice>().map_err(to_py)?;
