@@ -240,11 +240,6 @@ impl TableReader {
         self.line
     }
 
-    /// The number of data records read so far.
-    pub fn records(&self) -> u64 {
-        self.records
-    }
-
     /// Parses field `idx` (called `col` in messages) of the current record as a
     /// finite number.
     pub fn field(&self, idx: usize, col: &str) -> Result<f64> {
@@ -332,7 +327,7 @@ pub struct Row {
 ///
 /// Holds O(1) memory: the input is never buffered beyond the current row.
 pub struct ProfileReader {
-    table: TableReader,
+    table: Box<TableReader>,
     x_idx: Option<usize>,
     val_idx: Vec<Option<usize>>,
     names: Vec<String>,
@@ -368,7 +363,7 @@ impl ProfileReader {
                 }
             }
         }
-        let table = TableReader::open(path)?;
+        let table = Box::new(TableReader::open(path)?);
         let x_name = opts.x_col.clone().unwrap_or_else(|| "x".to_string());
         let required = opts.value_cols.len() - opts.optional_cols.min(opts.value_cols.len());
         let (x_idx, val_idx) = if table.header().is_some() {
@@ -617,19 +612,9 @@ impl ProfileReader {
         self.val_idx.get(i).is_some_and(|c| c.is_some())
     }
 
-    /// Whether the input has an `x` column (otherwise `x` comes from `--dx`).
-    pub fn has_x(&self) -> bool {
-        self.x_idx.is_some()
-    }
-
     /// The input's header, if it has one.
     pub fn header(&self) -> Option<&[String]> {
         self.table.header()
-    }
-
-    /// The line number of the last record read.
-    pub fn line(&self) -> u64 {
-        self.table.line()
     }
 }
 
@@ -637,7 +622,7 @@ impl ProfileReader {
 ///
 /// A file without a header is accepted when it has a single column.
 pub struct ColumnReader {
-    table: TableReader,
+    table: Box<TableReader>,
     idx: usize,
     col: String,
 }
@@ -645,7 +630,7 @@ pub struct ColumnReader {
 impl ColumnReader {
     /// Opens `path` (`-` is stdin) and finds column `col`.
     pub fn open(path: &str, col: &str) -> Result<ColumnReader> {
-        let table = TableReader::open(path)?;
+        let table = Box::new(TableReader::open(path)?);
         let idx = match table.header() {
             Some(_) => table
                 .column_index(col)
@@ -675,11 +660,6 @@ impl ColumnReader {
     /// The input's display name.
     pub fn name(&self) -> &str {
         self.table.name()
-    }
-
-    /// The number of values read so far.
-    pub fn count(&self) -> u64 {
-        self.table.records()
     }
 }
 
