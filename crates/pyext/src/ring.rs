@@ -87,8 +87,8 @@ fn resolve_params(params: Option<&Bound<'_, PyAny>>) -> PyResult<TyreParams> {
         // Through a serde_json::Value built from the Python objects themselves:
         // floats are taken as they are (no text round trip).
         let value = to_json(obj)?;
-        let p: TyreParams = serde_json::from_value(value)
-            .map_err(|e| bad_input(format!("params dict: {e}")))?;
+        let p: TyreParams =
+            serde_json::from_value(value).map_err(|e| bad_input(format!("params dict: {e}")))?;
         p.validate().map_err(RingError::from)?;
         return Ok(p);
     }
@@ -140,7 +140,9 @@ fn simulate<'py>(
     if w.is_empty() {
         return Err(bad_input("w is empty"));
     }
-    let opts = SimOptions::new(dx, speed).with_integrator(integ).with_dt(dt);
+    let opts = SimOptions::new(dx, speed)
+        .with_integrator(integ)
+        .with_dt(dt);
     let out = py
         .detach(|| {
             let road: Vec<RoadSample> = match &beta {
@@ -161,6 +163,9 @@ fn simulate<'py>(
     Ok(d)
 }
 
+/// A float64 numpy array.
+type Array<'py> = Bound<'py, PyArray1<f64>>;
+
 /// Natural frequencies (Hz) and damping ratios of the linearised in-contact
 /// tyre model, lowest first.
 #[pyfunction]
@@ -168,7 +173,7 @@ fn simulate<'py>(
 fn modes<'py>(
     py: Python<'py>,
     params: Option<&Bound<'py, PyAny>>,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+) -> PyResult<(Array<'py>, Array<'py>)> {
     let p = resolve_params(params)?;
     let m = Model::new(&p).map_err(RingError::from)?;
     let modes = m.modes().map_err(RingError::from)?;
