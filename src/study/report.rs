@@ -1002,6 +1002,14 @@ fn findings(s: &mut String, r: &StudyResults) {
             }
         }
         let rwf = run(road, "rwf");
+        let nz = (road.z.len() - road.first) as f64;
+        let diff_rms = (road.z[road.first..]
+            .iter()
+            .zip(&rwf.w[road.first..])
+            .map(|(z, w)| (w - z) * (w - z))
+            .sum::<f64>()
+            / nz)
+            .sqrt();
         let same = road.z[road.first..]
             .iter()
             .zip(&rwf.w[road.first..])
@@ -1010,14 +1018,17 @@ fn findings(s: &mut String, r: &StudyResults) {
         let _ = writeln!(
             s,
             "- ISO {}: 19–60 Hz SCP/RWF = {}, SCP/DEC = {}; 60–100 Hz SCP/RWF = {}, SCP/DEC = {} \
-             (10–19 Hz SCP/RWF = {}). The rigid wheel rests on the road itself (|w − z| ≤ 1 µm) at {} % of the samples.",
+             (10–19 Hz SCP/RWF = {}). RWF's effective road departs from the road by {} mm RMS (road: {} mm RMS); \
+             the wheel rests on the road itself (|w − z| ≤ 1 µm) at {} % of the samples.",
             road.class.letter(),
             n3(sm.band_rms[2] / rm.band_rms[2]),
             n3(sm.band_rms[2] / dm.band_rms[2]),
             n3(sm.band_rms[3] / rm.band_rms[3]),
             n3(sm.band_rms[3] / dm.band_rms[3]),
             n3(sm.band_rms[1] / rm.band_rms[1]),
-            n3(100.0 * same as f64 / (road.z.len() - road.first) as f64)
+            n3(diff_rms * 1e3),
+            n3(road.z_rms * 1e3),
+            n3(100.0 * same as f64 / nz)
         );
     }
     let head = if pass == total {
@@ -1030,10 +1041,11 @@ fn findings(s: &mut String, r: &StudyResults) {
     let _ = writeln!(
         s,
         "\n{head} (criterion: SCP at least 1.25× the filter's band RMS; met in {pass} of {total} road × band × filter \
-         cases.) At {} m/s, 19 Hz is a wavelength of {} m and 100 Hz one of {} m. A rigid wheel differs from the road \
-         only where the road curves more sharply than the wheel (curvature above 1/R0) — on a smooth road almost \
-         nowhere, so RWF is SCP there (the touching fraction above), and only on a rough road does it cut the short \
-         waves. The tandem cam averages the road at two points l_s = {} m apart even where each cam follows the road, \
+         cases.) At {} m/s, 19 Hz is a wavelength of {} m and 100 Hz one of {} m. A rigid wheel departs from the road \
+         only where the road curves more sharply than the wheel (curvature above 1/R0); on a smooth road those are \
+         small short-wave dimples it bridges (the departures above grow much faster than the road from class to \
+         class: the curvature scales with the amplitude, the wheel's does not), so on a smooth road RWF is SCP in \
+         force, and only on a rough road does it cut the short waves that matter. The tandem cam averages the road at two points l_s = {} m apart even where each cam follows the road, \
          a linear two-point filter |H| = |cos(π l_s f / V)|: {} at 40 Hz, {} at 90 Hz, whatever the amplitude. So SCP \
          stands clearly above DEC near the tyre mode on every road, but above RWF only where the road is rough.\n",
         n3(cfg.speed),
@@ -1093,13 +1105,13 @@ fn findings(s: &mut String, r: &StudyResults) {
             format!(
                 "{head} By the 60–100 Hz band RMS (the tyre-mode region; a single PSD bin is noisier), DEC differs \
                  from RWF by {} % on B, {} % on D and {} % on F (criterion: B and D within 10 %, F beyond 10 % and \
-                 more than twice B and D). Why: on a smooth road RWF is the road itself (Finding 4), while the \
+                 more than twice B and D). Why: on a smooth road RWF is, in force, the road itself (Finding 4), while the \
                  tandem's two-point average passes |H|² = cos²(π l_s f / V) = {} of the PSD at the belt mode \
                  ({} Hz) — a difference of {} that does not depend on the road class{}. On a rough road RWF also \
                  cuts short waves and lift-off reshapes the spectrum, so the difference changes with the class{}. \
                  The seed's agreement on B and D needs the two envelopes to pass the same near the tyre mode; \
-                 with the seed's own cam at this speed they do not. Its ISO B and F roads are, besides, \
-                 different random roads, and its speed is not stated (the two-point filter's notch moves with \
+                 with the seed's own cam at this speed they do not. Its roads, besides, come from another \
+                 generator (Santos & Marczak 2014) and need not share one shape, and its speed is not stated (the two-point filter's notch moves with \
                  V: first zero at V/(2 l_s) = {} Hz here).",
                 n3(b),
                 n3(d),
@@ -1181,7 +1193,7 @@ fn findings(s: &mut String, r: &StudyResults) {
         } else if near_own {
             "The spectra peak at the belt mode of the model that is driven. In the quarter car the rim is free and \
              moves against the belt, which puts the mode above the rim-held 81.6 Hz; the seed's 77.7 Hz belongs to \
-             its own (unpublished) constants, which the `seed` preset reproduces (`envsim study --preset seed`)."
+             its own (unpublished) constants, which the `seed` preset is tuned to (run `envsim study --preset seed` to see its spectra peak there)."
         } else {
             "Not every spectrum peaks there: where the road's own content or lift-off dominates, the band holds \
              no clear resonance."
