@@ -196,7 +196,11 @@ impl Kernel {
             Shape::SuperEllipse { a_e, b_e, .. } => b_e / a_e * dx,
         }
         .max(f64::MIN_POSITIVE);
-        let nb = (8 * w + 64).min(1 << 22);
+        // The circle has a closed-form crossing: no bucket map needed.
+        let nb = match shape {
+            Shape::Circle { .. } => 0,
+            Shape::SuperEllipse { .. } => (8 * w + 64).min(1 << 22),
+        };
         let bucket = (0..nb)
             .map(|i| {
                 let y = -1.0 + 2.0 * i as f64 / nb as f64;
@@ -221,6 +225,9 @@ impl Kernel {
     pub(crate) fn slope_index(&self, tau: f64) -> usize {
         let y = tau / (tau.abs() + self.s0);
         let nb = self.bucket.len();
+        if nb == 0 {
+            return self.slope.len() / 2;
+        }
         let f = (y + 1.0) * 0.5 * nb as f64;
         let i = if f.is_finite() && f > 0.0 {
             (f as usize).min(nb - 1)

@@ -35,6 +35,9 @@ fn road() -> impl Strategy<Value = Vec<f64>> {
     prop_oneof![
         prop::collection::vec(-0.05f64..0.05, 2..400),
         prop::collection::vec((-4i32..4).prop_map(|v| v as f64 * 0.01), 2..400),
+        // Large offsets with tiny relief: rounding of the sums decides.
+        (prop::collection::vec(-1e-6f64..1e-6, 2..300), 1e2f64..1e5)
+            .prop_map(|(v, c)| v.into_iter().map(|e| c + e).collect()),
         (2usize..400, -0.2f64..0.2, 0.0f64..0.01).prop_map(|(n, slope, noise)| {
             (0..n)
                 .map(|i| slope * i as f64 * 1e-3 + noise * (((i * 7919) % 13) as f64 - 6.0))
@@ -65,8 +68,16 @@ fn check(model: Model, dx: f64, z: &[f64]) -> Result<(), TestCaseError> {
     Ok(())
 }
 
+/// 256 cases by default; `PROPTEST_CASES=N` for a longer soak.
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(256)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(ProptestConfig::with_cases(cases()))]
 
     #[test]
     fn rwf_fast_equals_brute(z in road(), radius in 0.0005f64..0.4, dx in 0.0005f64..0.02) {
