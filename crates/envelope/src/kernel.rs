@@ -123,6 +123,14 @@ impl Kernel {
     /// The rigid wheel of radius `radius` (m) on a grid of spacing `dx` (m):
     /// `g[j] = sqrt(R^2 - (j dx)^2) - R`, evaluated as
     /// `-(j dx)^2 / (sqrt(R^2 - (j dx)^2) + R)` (no cancellation near j = 0).
+    ///
+    /// ```
+    /// let k = envsim_envelope::Kernel::circle(0.3135, 0.001)?;
+    /// assert_eq!(k.half_width(), 313);
+    /// assert_eq!(k.table()[0], 0.0);
+    /// assert!((k.table()[313] - ((0.3135f64.powi(2) - 0.313f64.powi(2)).sqrt() - 0.3135)).abs() < 1e-15);
+    /// # Ok::<(), envsim_envelope::Error>(())
+    /// ```
     pub fn circle(radius: f64, dx: f64) -> Result<Kernel, Error> {
         check_positive("radius", radius)?;
         check_positive("dx", dx)?;
@@ -140,6 +148,14 @@ impl Kernel {
 
     /// One elliptical cam (super-ellipse `(x/a_e)^c_e + (y/b_e)^c_e = 1`) on a
     /// grid of spacing `dx`: `g[j] = b_e (1 - (j dx / a_e)^c_e)^(1/c_e) - b_e`.
+    ///
+    /// ```
+    /// let k = envsim_envelope::Kernel::super_ellipse(0.5, 0.3, 2.0, 0.1)?;
+    /// assert_eq!(k.half_width(), 5);
+    /// assert_eq!(k.table()[5], -0.3); // the cam's end: g(a_e) = -b_e
+    /// assert_eq!(k.adjusted(), 0);
+    /// # Ok::<(), envsim_envelope::Error>(())
+    /// ```
     pub fn super_ellipse(a_e: f64, b_e: f64, c_e: f64, dx: f64) -> Result<Kernel, Error> {
         check_positive("a_e", a_e)?;
         check_positive("b_e", b_e)?;

@@ -161,12 +161,23 @@ impl CamParams {
     ///
     /// A negative or non-finite load gives a NaN `l_s`, which
     /// [`Envelope::new`] rejects.
+    ///
+    /// ```
+    /// let cam = envsim_envelope::CamParams::tno(4000.0);
+    /// assert!((cam.a_e - 0.4588).abs() < 1e-4 && (cam.l_s - 0.1097).abs() < 1e-4);
+    /// ```
     pub fn tno(load: f64) -> CamParams {
         TyreGeometry::tno_205_60_r15().cam(load)
     }
 
     /// The seed paper's parameterisation (its eqs. 8, 9, 13) at `Fz = 2500 N`,
     /// `zeta = 0.7`: see [`CamParams::paper_at`].
+    ///
+    /// ```
+    /// let cam = envsim_envelope::CamParams::paper();
+    /// // a = 0.03907 m at 2500 N: a_e = R0 - 0.7 a, l_s = 1.4 a.
+    /// assert!((cam.a_e - 0.28615).abs() < 1e-5 && (cam.l_s - 0.05470).abs() < 1e-5);
+    /// ```
     pub fn paper() -> CamParams {
         Self::paper_at(2500.0, 0.7)
     }
@@ -187,6 +198,12 @@ impl CamParams {
     }
 
     /// Checks the ranges (`a_e, b_e > 0`, `c_e >= 1`, `l_s >= 0`, finite).
+    ///
+    /// ```
+    /// use envsim_envelope::{CamParams, Error};
+    /// let bad = CamParams { c_e: 0.5, ..CamParams::default() };
+    /// assert!(matches!(bad.validate(), Err(Error::InvalidParameter { name: "c_e", .. })));
+    /// ```
     pub fn validate(&self) -> Result<(), Error> {
         kernel::check_positive("a_e", self.a_e)?;
         kernel::check_positive("b_e", self.b_e)?;
@@ -263,6 +280,11 @@ impl TyreGeometry {
     /// Half contact length `a` (m) at wheel load `fz` (N):
     /// `rho = Fz / Cz`, `a = R0 (Q_RA2 rho/R0 + Q_RA1 sqrt(rho/R0))`.
     /// At FNOMIN (4000 N) for the TNO tyre: `a = 0.0659` m.
+    ///
+    /// ```
+    /// let t = envsim_envelope::TyreGeometry::tno_205_60_r15();
+    /// assert!((t.half_contact_length(4000.0) - 0.0659).abs() < 1e-4);
+    /// ```
     pub fn half_contact_length(&self, fz: f64) -> f64 {
         let rho = fz / self.cz;
         self.r0 * (self.q_ra2 * rho / self.r0 + self.q_ra1 * (rho / self.r0).sqrt())
@@ -406,6 +428,17 @@ impl Envelope {
     ///
     /// Errors: `dx`, `radius`, `a_e` or `b_e` not finite and positive;
     /// `c_e < 1`; `l_s < 0`; a window of more than [`MAX_HALF_WIDTH`] samples.
+    ///
+    /// ```
+    /// use envsim_envelope::{Envelope, Error, Model, R0};
+    /// let env = Envelope::new(Model::Rwf { radius: R0 }, 0.001)?;
+    /// assert_eq!(env.half_width(), 313); // 627 taps
+    /// assert!(matches!(
+    ///     Envelope::new(Model::Rwf { radius: -1.0 }, 0.001),
+    ///     Err(Error::InvalidParameter { name: "radius", .. })
+    /// ));
+    /// # Ok::<(), Error>(())
+    /// ```
     pub fn new(model: Model, dx: f64) -> Result<Envelope, Error> {
         kernel::check_positive("dx", dx)?;
         let (kernel, post) = match &model {
@@ -476,6 +509,17 @@ impl Envelope {
 
     /// Filters a whole profile. Errors: fewer than 2 samples, a non-finite
     /// height (the first one's index).
+    ///
+    /// ```
+    /// use envsim_envelope::{Envelope, Error, Model};
+    /// let env = Envelope::new(Model::Scp, 0.5)?;
+    /// let out = env.apply(&[0.0, 1.0, 1.0])?;
+    /// assert_eq!(out.w, [0.0, 1.0, 1.0]);
+    /// assert_eq!(out.beta, [2.0, 1.0, 0.0]); // one-sided, central, one-sided
+    /// assert!(matches!(env.apply(&[0.0, f64::NAN]), Err(Error::NonFinite { index: 1, .. })));
+    /// assert_eq!(env.apply(&[1.0]), Err(Error::TooShort { len: 1, min: 2 }));
+    /// # Ok::<(), Error>(())
+    /// ```
     pub fn apply(&self, z: &[f64]) -> Result<Filtered, Error> {
         let mut w = vec![0.0; z.len()];
         let mut beta = vec![0.0; z.len()];
@@ -484,6 +528,16 @@ impl Envelope {
     }
 
     /// Filters a whole profile into caller buffers of the same length as `z`.
+    ///
+    /// ```
+    /// use envsim_envelope::{CamParams, Envelope, Model};
+    /// let env = Envelope::new(Model::Dec(CamParams::tno(4000.0)), 0.01)?;
+    /// let z = [0.02; 100];
+    /// let (mut w, mut beta) = ([0.0; 100], [0.0; 100]);
+    /// env.apply_into(&z, &mut w, &mut beta)?;
+    /// assert!(w.iter().all(|&v| v == 0.02) && beta.iter().all(|&b| b == 0.0));
+    /// # Ok::<(), envsim_envelope::Error>(())
+    /// ```
     pub fn apply_into(&self, z: &[f64], w: &mut [f64], beta: &mut [f64]) -> Result<(), Error> {
         check_input(z)?;
         if w.len() != z.len() {
