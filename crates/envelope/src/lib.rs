@@ -690,6 +690,33 @@ impl Stream {
         Ok(h.and_then(|h| self.feed(h)))
     }
 
+    /// Pushes a chunk of heights, appending the outputs that become ready to
+    /// `out`. On a non-finite height the samples before it are in (their
+    /// outputs appended) and the error names the stream-wide index.
+    ///
+    /// ```
+    /// use envsim_envelope::{Envelope, Model};
+    /// let env = Envelope::new(Model::Rwf { radius: 0.05 }, 0.01)?;
+    /// let z: Vec<f64> = (0..50).map(|i| (i % 7) as f64 * 1e-3).collect();
+    /// let mut s = env.stream();
+    /// let mut out = Vec::new();
+    /// for chunk in z.chunks(8) {
+    ///     s.push_chunk(chunk, &mut out)?;
+    /// }
+    /// out.extend(s.finish());
+    /// let batch = env.apply(&z)?;
+    /// assert!(out.iter().map(|o| o.0).eq(batch.w.iter().copied()));
+    /// # Ok::<(), envsim_envelope::Error>(())
+    /// ```
+    pub fn push_chunk(&mut self, z: &[f64], out: &mut Vec<(f64, f64)>) -> Result<(), Error> {
+        for &v in z {
+            if let Some(o) = self.push(v)? {
+                out.push(o);
+            }
+        }
+        Ok(())
+    }
+
     /// Number of heights pushed so far.
     pub fn pushed(&self) -> usize {
         self.pushed
