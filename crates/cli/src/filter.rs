@@ -45,7 +45,7 @@ pub enum ModelArg {
 /// How the DEC cam is derived from the tyre and its load.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum ContactLength {
-    /// MF-Swift .tir parameterisation of the TNO 205/60 R15 (SPEC 3.3).
+    /// MF-Swift .tir parameterisation ([CONTACT_PATCH]) of the TNO 205/60 R15.
     Tno,
     /// The seed paper's eqs. 8, 9, 13 (Fz = 2500 N, zeta = 0.7 by default).
     Paper,
@@ -73,16 +73,16 @@ pub struct FilterArgs {
     /// DEC paper parameterisation factor zeta [default: 0.7].
     #[arg(long)]
     pub zeta: Option<f64>,
-    /// DEC cam half length a_e, m (overrides the parameterisation).
+    /// DEC cam half length a_e, m, overriding the parameterisation [tno: 1.4634 R0 = 0.4588].
     #[arg(long)]
     pub a_e: Option<f64>,
-    /// DEC cam half height b_e, m (overrides).
+    /// DEC cam half height b_e, m, overriding [tno and paper: 0.9551 R0 = 0.2994].
     #[arg(long)]
     pub b_e: Option<f64>,
-    /// DEC cam order c_e >= 1 (overrides).
+    /// DEC cam order c_e >= 1 (2 = ellipse), overriding [tno and paper: 1.5257].
     #[arg(long)]
     pub c_e: Option<f64>,
-    /// DEC distance between the two cams l_s, m (overrides).
+    /// DEC distance between the two cams l_s, m, overriding [tno at 4000 N: 0.1097].
     #[arg(long)]
     pub l_s: Option<f64>,
     /// Name of the x column [default: x].
