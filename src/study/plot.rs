@@ -41,7 +41,7 @@ pub struct Series {
 pub struct Marker {
     /// Position in plot units.
     pub at: (f64, f64),
-    /// Text written beside the point.
+    /// Text written beside the point (none if empty).
     pub label: String,
     /// Colour of the point and its text.
     pub color: Rgb,
@@ -223,6 +223,9 @@ impl LinePlot {
                 chart
                     .draw_series(std::iter::once(Circle::new(m.at, 5, color.stroke_width(2))))
                     .map_err(|e| err(e.to_string()))?;
+                if m.label.is_empty() {
+                    continue;
+                }
                 chart
                     .draw_series(std::iter::once(
                         EmptyElement::at(m.at)

@@ -354,6 +354,22 @@ fn psd_points(m: &ModelRun) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// Adds a model's force PSD to `p`, its tyre-mode peak circled and named in
+/// the legend.
+fn mode_marked(p: &mut LinePlot, m: &ModelRun) {
+    let name = format!(
+        "{}, tyre mode ○ {} Hz",
+        upper(m.model),
+        format_sig(m.metrics.mode_freq, 3)
+    );
+    p.line(&name, color(m.model), psd_points(m));
+    p.markers.push(Marker {
+        at: (m.metrics.mode_freq, m.metrics.mode_level),
+        label: String::new(),
+        color: color(m.model),
+    });
+}
+
 /// Every figure: `(file stem, SVG)`.
 pub(crate) fn figures(r: &StudyResults) -> Result<Vec<(String, String)>, Error> {
     let cfg = &r.config;
@@ -458,16 +474,7 @@ pub(crate) fn figures(r: &StudyResults) -> Result<Vec<(String, String)>, Error> 
     p.x_log = true;
     p.y_log = true;
     for m in &st.runs {
-        p.line(&upper(m.model), color(m.model), psd_points(m));
-        p.markers.push(Marker {
-            at: (m.metrics.mode_freq, m.metrics.mode_level),
-            label: format!(
-                "{} {} Hz",
-                upper(m.model),
-                format_sig(m.metrics.mode_freq, 3)
-            ),
-            color: color(m.model),
-        });
+        mode_marked(&mut p, m);
     }
     out.push(("step_force_psd".to_string(), p.to_svg(W, H)?));
 
@@ -507,16 +514,7 @@ pub(crate) fn figures(r: &StudyResults) -> Result<Vec<(String, String)>, Error> 
         p.x_log = true;
         p.y_log = true;
         for m in &road.runs {
-            p.line(&upper(m.model), color(m.model), psd_points(m));
-            p.markers.push(Marker {
-                at: (m.metrics.mode_freq, m.metrics.mode_level),
-                label: format!(
-                    "{} {} Hz",
-                    upper(m.model),
-                    format_sig(m.metrics.mode_freq, 3)
-                ),
-                color: color(m.model),
-            });
+            mode_marked(&mut p, m);
         }
         out.push((format!("iso_{c}_force_psd"), p.to_svg(W, H)?));
     }
