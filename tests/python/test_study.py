@@ -43,8 +43,10 @@ def read_csv(path: Path) -> list[dict[str, str]]:
     [
         ({}, []),
         (
-            {"speed": 15.0, "classes": ["B", "D"], "seeds": [1, 2], "cam": "tno", "params": "quarter-car"},
-            ["--speed", "15", "--classes", "B,D", "--seeds", "1,2", "--cam", "tno", "--preset", "quarter-car"],
+            {"speed": 15.0, "classes": ["B", "D"], "seeds": [1, 2], "cam": "tno", "params": "quarter-car",
+             "integrator": "implicit"},
+            ["--speed", "15", "--classes", "B,D", "--seeds", "1,2", "--cam", "tno", "--preset", "quarter-car",
+             "--integrator", "implicit"],
         ),
     ],
 )
