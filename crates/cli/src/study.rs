@@ -26,33 +26,33 @@ pub struct StudyArgs {
     /// Output directory (created if needed; files of the same names are replaced).
     #[arg(long, short = 'o', default_value = "study-out")]
     out: PathBuf,
-    /// Driving speed, m/s.
-    #[arg(long, default_value_t = StudyConfig::default().speed)]
-    speed: f64,
-    /// Length of each ISO 8608 road, m.
-    #[arg(long, default_value_t = StudyConfig::default().length)]
-    length: f64,
-    /// Sample spacing of the ISO roads, m.
-    #[arg(long, default_value_t = StudyConfig::default().dx)]
-    dx: f64,
-    /// ISO 8608 classes, e.g. B,D,F.
-    #[arg(long, default_value = "B,D,F")]
-    classes: String,
-    /// Road phase seeds: one for all classes, or one per class (comma-separated).
-    #[arg(long, value_delimiter = ',', default_value = "1")]
-    seeds: Vec<u64>,
-    /// Road length left out at the start of each run, m.
-    #[arg(long, default_value_t = StudyConfig::default().lead_in)]
-    lead_in: f64,
-    /// Start of the 0.5 m stretch of the time-domain figure, m.
-    #[arg(long, default_value_t = StudyConfig::default().stretch_start)]
-    stretch_start: f64,
-    /// Welch segment length of the force PSD, samples.
-    #[arg(long, default_value_t = StudyConfig::default().nperseg)]
-    nperseg: usize,
-    /// Height of the verification step, m.
-    #[arg(long, default_value_t = StudyConfig::default().step_height)]
-    step_height: f64,
+    /// Driving speed, m/s [default: 20].
+    #[arg(long)]
+    speed: Option<f64>,
+    /// Length of each ISO 8608 road, m [default: 250; 60 with --reduced].
+    #[arg(long)]
+    length: Option<f64>,
+    /// Sample spacing of the ISO roads, m [default: 0.005].
+    #[arg(long)]
+    dx: Option<f64>,
+    /// ISO 8608 classes, e.g. B,D,F [default: B,D,F].
+    #[arg(long)]
+    classes: Option<String>,
+    /// Road phase seeds: one for all classes, or one per class (comma-separated) [default: 1].
+    #[arg(long, value_delimiter = ',')]
+    seeds: Option<Vec<u64>>,
+    /// Road length left out at the start of each run, m [default: 10; 5 with --reduced].
+    #[arg(long)]
+    lead_in: Option<f64>,
+    /// Start of the 0.5 m stretch of the time-domain figure, m [default: 100; 30 with --reduced].
+    #[arg(long)]
+    stretch_start: Option<f64>,
+    /// Welch segment length of the force PSD, samples [default: 4096; 1024 with --reduced].
+    #[arg(long)]
+    nperseg: Option<usize>,
+    /// Height of the verification step, m [default: 0.01].
+    #[arg(long)]
+    step_height: Option<f64>,
     /// DEC cam parameterisation: paper (the seed's eqs. 8, 9, 13) or tno (MF-Swift, at the static load).
     #[arg(long, default_value = "paper")]
     cam: String,
@@ -71,15 +71,12 @@ pub struct StudyArgs {
 }
 
 fn config(a: &StudyArgs) -> Result<StudyConfig> {
-    let base = if a.reduced {
+    let mut cfg = if a.reduced {
         StudyConfig::reduced()
     } else {
         StudyConfig::default()
     };
-    let d = StudyConfig::default();
-    // Options left at their default keep the (possibly reduced) base value.
-    let pick = |v: f64, def: f64, base: f64| if v == def { base } else { v };
-    let vehicle = match &a.params {
+    cfg.vehicle = match &a.params {
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .with_context(|| format!("cannot read {}", path.display()))?;
@@ -88,35 +85,35 @@ fn config(a: &StudyArgs) -> Result<StudyConfig> {
         None => TyreParams::preset(&a.preset)
             .map_err(|e| UsageError(format!("--preset {}: {e}", a.preset)))?,
     };
-    let classes =
-        study::config::parse_classes(&a.classes).map_err(|e| UsageError(e.to_string()))?;
-    let cam: study::CamChoice = a
+    if let Some(c) = &a.classes {
+        cfg.classes = study::config::parse_classes(c).map_err(|e| UsageError(e.to_string()))?;
+    }
+    if let Some(s) = &a.seeds {
+        cfg.seeds = s.clone();
+    }
+    cfg.cam = a
         .cam
         .parse()
         .map_err(|e: study::Error| UsageError(e.to_string()))?;
-    let integrator: study::StudyIntegrator = a
+    cfg.integrator = a
         .integrator
         .parse()
         .map_err(|e: study::Error| UsageError(e.to_string()))?;
-    Ok(StudyConfig {
-        cam,
-        integrator,
-        speed: a.speed,
-        length: pick(a.length, d.length, base.length),
-        dx: a.dx,
-        classes,
-        seeds: a.seeds.clone(),
-        vehicle,
-        lead_in: pick(a.lead_in, d.lead_in, base.lead_in),
-        stretch_start: pick(a.stretch_start, d.stretch_start, base.stretch_start),
-        nperseg: if a.nperseg == d.nperseg {
-            base.nperseg
-        } else {
-            a.nperseg
-        },
-        step_height: a.step_height,
-        ..base
-    })
+    let set = |dst: &mut f64, v: Option<f64>| {
+        if let Some(v) = v {
+            *dst = v;
+        }
+    };
+    set(&mut cfg.speed, a.speed);
+    set(&mut cfg.length, a.length);
+    set(&mut cfg.dx, a.dx);
+    set(&mut cfg.lead_in, a.lead_in);
+    set(&mut cfg.stretch_start, a.stretch_start);
+    set(&mut cfg.step_height, a.step_height);
+    if let Some(n) = a.nperseg {
+        cfg.nperseg = n;
+    }
+    Ok(cfg)
 }
 
 /// Runs `envsim study`.
