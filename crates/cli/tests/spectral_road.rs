@@ -19,13 +19,19 @@ fn run(args: &[&str], stdin: Option<&[u8]>) -> Output {
         .stdout(Stdio::piped())
         .stderr(Stdio::piped());
     let mut child = cmd.spawn().expect("envsim runs");
-    {
-        let mut si = child.stdin.take().unwrap();
-        if let Some(data) = stdin {
-            si.write_all(data).unwrap();
+    // Feed stdin from a thread while the output is read, so that a child that
+    // writes before it has read everything cannot deadlock on a full pipe.
+    let mut si = child.stdin.take().unwrap();
+    let data = stdin.map(<[u8]>::to_vec);
+    let feeder = std::thread::spawn(move || {
+        if let Some(d) = data {
+            // A child that exits early closes its stdin: not an error here.
+            let _ = si.write_all(&d);
         }
-    }
-    child.wait_with_output().unwrap()
+    });
+    let out = child.wait_with_output().unwrap();
+    feeder.join().unwrap();
+    out
 }
 
 fn ok(args: &[&str], stdin: Option<&[u8]>) -> String {
@@ -451,4 +457,53 @@ fn psd_and_classify_bad_input() {
         1,
         "flat",
     );
+}
+
+/// `envsim road ... | envsim filter - --model dec | envsim simulate - ... |
+/// envsim psd - --column fz`: every stage through pipes; the PSD equals the
+/// library's Welch of the simulated `fz` column at fs = V/dx.
+#[test]
+fn road_filter_simulate_psd_pipeline() {
+    let road = ok(
+        &[
+            "road", "iso8608", "--class", "B", "--length", "20", "--dx", "0.005", "--seed", "2",
+        ],
+        None,
+    );
+    let eff = ok(&["filter", "-", "--model", "dec"], Some(road.as_bytes()));
+    let sim = ok(
+        &["simulate", "-", "--model", "dec", "--speed", "20"],
+        Some(eff.as_bytes()),
+    );
+    let (h, rows) = parse(&sim);
+    let col = h
+        .iter()
+        .position(|c| c == "fz")
+        .expect("simulate writes fz");
+    let fz: Vec<f64> = rows.iter().map(|r| r[col]).collect();
+    let out = ok(
+        &["psd", "-", "--column", "fz", "--nperseg", "512"],
+        Some(sim.as_bytes()),
+    );
+    let (_, psd) = parse(&out);
+    let fs = 20.0 / 0.005;
+    let want = Welch::new(
+        fs,
+        &WelchConfig {
+            nperseg: 512,
+            ..Default::default()
+        },
+    )
+    .unwrap()
+    .psd(&fz)
+    .unwrap();
+    assert_eq!(psd.len(), 257);
+    for (k, r) in psd.iter().enumerate() {
+        assert!((r[0] - want.freq[k]).abs() <= 1e-9 * want.freq[k].max(1.0));
+        assert!(
+            (r[1] - want.values[k]).abs() <= 1e-9 * want.values[k].abs(),
+            "bin {k}"
+        );
+    }
+    assert!((psd.last().unwrap()[0] - fs / 2.0).abs() < 1e-6);
 }
