@@ -207,6 +207,21 @@ fn derived_tables_agree_with_the_force_table() {
         let ratio = f.num(scp, "band_60_100_n").unwrap() / f.num(rwf, "band_60_100_n").unwrap();
         assert!(near(b.num(row, "scp_over_rwf").unwrap(), ratio));
     }
+    // The cam table repeats the configured cam's DEC rows of the force table.
+    let cam = table(&s.tables, "dec_cam");
+    let cam_name = r.config.cam.name();
+    for class in ["B", "F"] {
+        let row = (0..cam.rows.len())
+            .find(|&i| {
+                cam.rows[i][0] == envsim::study::table::Cell::Text(class.into())
+                    && cam.rows[i][1] == envsim::study::table::Cell::Text(cam_name.into())
+            })
+            .unwrap();
+        let dec = row_of(f, class, "dec");
+        assert_eq!(cam.num(row, "fz_rms_dyn_n"), f.num(dec, "fz_rms_dyn_n"));
+        assert_eq!(cam.num(row, "band_60_100_n"), f.num(dec, "band_60_100_n"));
+    }
+    assert_eq!(cam.rows.len(), 2 * 2, "both cams for both roads");
     // Every CSV on disk is the table as computed, and reads back as numbers.
     for t in &s.tables {
         let text = std::fs::read_to_string(dir.join(format!("{}.csv", t.name))).unwrap();

@@ -232,6 +232,48 @@ pub(crate) fn tables(r: &StudyResults) -> Vec<Table> {
     out.push(t);
 
     let mut t = Table::new(
+        "dec_cam",
+        &[
+            "class",
+            "cam",
+            "a_e_m",
+            "l_s_m",
+            "fz_rms_dyn_n",
+            "band_19_60_n",
+            "band_60_100_n",
+            "mode_hz",
+            "mode_psd_n2_per_hz",
+            "band_60_100_vs_rwf_pct",
+            "mode_psd_vs_rwf_pct",
+        ],
+    );
+    for road in &r.roads {
+        let w = &run(road, "rwf").metrics;
+        let mut rows = vec![(cfg.cam, &run(road, "dec").metrics)];
+        if let Some(o) = r.other_cam.iter().find(|o| o.class == road.class) {
+            rows.push((o.cam, &o.metrics));
+        }
+        rows.sort_by_key(|x| x.0.name());
+        for (c, m) in rows {
+            let cp = super::engine::cam_params(r.static_load, c);
+            t.push(vec![
+                road.class.letter().to_string().into(),
+                c.name().into(),
+                Cell::Num(cp.a_e),
+                Cell::Num(cp.l_s),
+                Cell::Num(m.rms_dyn),
+                Cell::Num(m.band_rms[2]),
+                Cell::Num(m.band_rms[3]),
+                Cell::Num(m.mode_freq),
+                Cell::Num(m.mode_level),
+                Cell::Num(pct(m.band_rms[3], w.band_rms[3])),
+                Cell::Num(pct(m.mode_level, w.mode_level)),
+            ]);
+        }
+    }
+    out.push(t);
+
+    let mut t = Table::new(
         "bands",
         &[
             "class",
@@ -624,7 +666,7 @@ pub(crate) fn markdown(r: &StudyResults, _tables: &[Table]) -> String {
     let _ = writeln!(
         s,
         "Tables: [roads.csv](roads.csv), [modes.csv](modes.csv), [iso_force.csv](iso_force.csv), \
-         [bands.csv](bands.csv), [dec_vs_rwf.csv](dec_vs_rwf.csv), [time_windows.csv](time_windows.csv), \
+         [bands.csv](bands.csv), [dec_vs_rwf.csv](dec_vs_rwf.csv), [dec_cam.csv](dec_cam.csv), [time_windows.csv](time_windows.csv), \
          [step.csv](step.csv), [attenuation.csv](attenuation.csv).\n"
     );
 
@@ -978,6 +1020,41 @@ fn findings(s: &mut String, r: &StudyResults) {
         );
     }
     let _ = writeln!(s, "\n{head} {why}\n");
+    if !r.other_cam.is_empty() {
+        let _ = writeln!(
+            s,
+            "With the {} cam instead ([dec_cam.csv](dec_cam.csv)), DEC's RMS dynamic force against RWF's: {}{}.\n",
+            r.other_cam[0].cam.name(),
+            r.roads
+                .iter()
+                .filter_map(|road| {
+                    let w = run(road, "rwf").metrics.rms_dyn;
+                    r.other_cam.iter().find(|o| o.class == road.class).map(|o| {
+                        format!(
+                            "{} (ISO {})",
+                            sp(pct(o.metrics.rms_dyn, w)),
+                            road.class.letter()
+                        )
+                    })
+                })
+                .collect::<Vec<_>>()
+                .join(", "),
+            if r.roads.iter().all(|road| {
+                let w = run(road, "rwf").metrics.rms_dyn;
+                r.other_cam
+                    .iter()
+                    .find(|o| o.class == road.class)
+                    .is_some_and(|o| o.metrics.rms_dyn < w)
+            }) && super::engine::cam_params(r.static_load, r.other_cam[0].cam).a_e
+                > envsim_envelope::R0
+            {
+                " — with that cam DEC is below RWF in RMS on every road: its longer reach \
+                 (a_e > R0) bridges the large features too"
+            } else {
+                ""
+            }
+        );
+    }
 
     // Finding 3 is above; Finding 4: above 19 Hz SCP clearly higher.
     finding3(s, r);
@@ -1136,6 +1213,53 @@ fn findings(s: &mut String, r: &StudyResults) {
         _ => "Needs classes B, D and F to be judged.".to_string(),
     };
     let _ = writeln!(s, "\n{text}\n");
+    if !r.other_cam.is_empty() {
+        let oc = r.other_cam[0].cam;
+        let cp = super::engine::cam_params(r.static_load, oc);
+        let _ = writeln!(
+            s,
+            "Sensitivity to the cam ([dec_cam.csv](dec_cam.csv)): with the {} cam instead (a_e = {} m, l_s = {} m, \
+             two-point notch at V/(2 l_s) = {} Hz), DEC differs from RWF in the 60–100 Hz band by {}, and in the \
+             tyre-mode PSD by {}{}. The verdict depends on a parameter the seed does not fully give.\n",
+            oc.name(),
+            n3(cp.a_e),
+            n3(cp.l_s),
+            n3(cfg.speed / (2.0 * cp.l_s)),
+            r.roads
+                .iter()
+                .filter_map(|road| {
+                    let w = &run(road, "rwf").metrics;
+                    r.other_cam.iter().find(|o| o.class == road.class).map(|o| {
+                        format!(
+                            "{} (ISO {})",
+                            sp(pct(o.metrics.band_rms[3], w.band_rms[3])),
+                            road.class.letter()
+                        )
+                    })
+                })
+                .collect::<Vec<_>>()
+                .join(", "),
+            r.roads
+                .iter()
+                .filter_map(|road| {
+                    let w = &run(road, "rwf").metrics;
+                    r.other_cam.iter().find(|o| o.class == road.class).map(|o| {
+                        format!(
+                            "{} (ISO {})",
+                            sp(pct(o.metrics.mode_level, w.mode_level)),
+                            road.class.letter()
+                        )
+                    })
+                })
+                .collect::<Vec<_>>()
+                .join(", "),
+            if ((cfg.speed / (2.0 * cp.l_s)) / belt - 1.0).abs() < 0.15 {
+                " — its notch sits on the tyre mode and all but cancels it (the peak found is then the rebound above the notch)"
+            } else {
+                ""
+            }
+        );
+    }
 
     // Finding 6: tyre mode near 78–80 Hz.
     let _ = writeln!(

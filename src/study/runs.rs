@@ -4,7 +4,7 @@ use envsim_ringmodel::Model as RingModel;
 use envsim_road::{Iso8608Params, IsoClass, iso8608};
 use envsim_spectral::{PeriodogramConfig, Spectrum, periodogram};
 
-use super::config::StudyConfig;
+use super::config::{CamChoice, StudyConfig};
 use super::engine::{self, MODELS};
 use super::metrics::ForceMetrics;
 use super::{Error, Progress};
@@ -109,6 +109,20 @@ pub struct StudyResults {
     /// case (sharpest input, most lift-off): the contact force's dynamic RMS
     /// and maximum with the configured integrator and with the other one.
     pub integrator_check: IntegratorCheck,
+    /// DEC with the other cam parameterisation on every road (a sensitivity
+    /// check of the findings that compare DEC with RWF), in road order.
+    pub other_cam: Vec<OtherCam>,
+}
+
+/// DEC on one road with the cam parameterisation not configured.
+#[derive(Debug, Clone)]
+pub struct OtherCam {
+    /// The road's class.
+    pub class: IsoClass,
+    /// The cam used.
+    pub cam: CamChoice,
+    /// Figures of the contact force.
+    pub metrics: ForceMetrics,
 }
 
 fn modes_of(p: &envsim_ringmodel::TyreParams) -> Result<Vec<(f64, f64)>, Error> {
@@ -126,7 +140,7 @@ pub fn compute(
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<StudyResults, Error> {
     cfg.validate()?;
-    let total = 3 + cfg.sine_wavelengths.len() + cfg.classes.len() * MODELS.len();
+    let total = 4 + cfg.sine_wavelengths.len() + cfg.classes.len() * MODELS.len();
     let mut done = 0usize;
     let mut tick = |stage: String, done: &mut usize| {
         progress(&Progress {
@@ -208,6 +222,31 @@ pub fn compute(
             first,
         });
     }
+    tick("DEC with the other cam".into(), &mut done);
+    let other = match cfg.cam {
+        CamChoice::Paper => CamChoice::Tno,
+        CamChoice::Tno => CamChoice::Paper,
+    };
+    let mut other_cam = Vec::new();
+    for road in &roads {
+        let model = envsim_envelope::Model::Dec(engine::cam_params(f_static, other));
+        let eff = engine::filter(&model, &road.z, cfg.dx)?;
+        let fz = engine::simulate(
+            &cfg.vehicle,
+            &eff.w,
+            &eff.beta,
+            cfg.dx,
+            cfg.speed,
+            cfg.integrator,
+        )?;
+        let tail = &fz[road.first..];
+        let psd = engine::psd(tail, cfg.fs(), cfg.nperseg)?;
+        other_cam.push(OtherCam {
+            class: road.class,
+            cam: other,
+            metrics: ForceMetrics::new(tail, cfg.dx / cfg.speed, f_static, &psd)?,
+        });
+    }
     tick("integrator check".into(), &mut done);
     let integrator_check = integrator_check(
         cfg,
@@ -231,6 +270,7 @@ pub fn compute(
         attenuation,
         roads,
         integrator_check,
+        other_cam,
     })
 }
 
