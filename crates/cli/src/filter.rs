@@ -45,7 +45,7 @@ pub enum ModelArg {
 /// How the DEC cam is derived from the tyre and its load.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum ContactLength {
-    /// MF-Swift .tir parameterisation ([CONTACT_PATCH]) of the TNO 205/60 R15.
+    /// MF-Swift .tir parameterisation (`[CONTACT_PATCH]`) of the TNO 205/60 R15.
     Tno,
     /// The seed paper's eqs. 8, 9, 13 (Fz = 2500 N, zeta = 0.7 by default).
     Paper,
