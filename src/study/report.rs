@@ -1220,7 +1220,7 @@ fn findings(s: &mut String, r: &StudyResults) {
             s,
             "Sensitivity to the cam ([dec_cam.csv](dec_cam.csv)): with the {} cam instead (a_e = {} m, l_s = {} m, \
              two-point notch at V/(2 l_s) = {} Hz), DEC differs from RWF in the 60–100 Hz band by {}, and in the \
-             tyre-mode PSD by {}{}. The verdict depends on a parameter the seed does not fully give.\n",
+             tyre-mode PSD by {}{}. The size of the DEC-vs-RWF difference depends on the cam, which the seed does not fully specify.\n",
             oc.name(),
             n3(cp.a_e),
             n3(cp.l_s),
