@@ -39,9 +39,9 @@ pub struct PsdArgs {
     /// Spatial PSD of a road profile: fs = 1/dx from the x column (cycles/m).
     #[arg(long)]
     pub spatial: bool,
-    /// Name of the x column for --spatial.
-    #[arg(long, default_value = "x")]
-    pub x_col: String,
+    /// Name of the x column for --spatial (default x).
+    #[arg(long)]
+    pub x_col: Option<String>,
     /// Spacing for --spatial input without an x column, m.
     #[arg(long)]
     pub dx: Option<f64>,
@@ -115,36 +115,41 @@ pub fn run_psd(args: PsdArgs) -> Result<()> {
             fs,
         )
     } else {
-        let (x_col, dx, what) = if args.spatial {
-            (args.x_col.clone(), args.dx, "a road profile")
+        let (x_col, dx, hint) = if args.spatial {
+            // `None` for the default name lets a header-less or x-less input
+            // use --dx.
+            let x_col = args.x_col.clone().filter(|c| !c.eq_ignore_ascii_case("x"));
+            (
+                x_col,
+                args.dx,
+                "reading a road profile for --spatial (it needs an x column, or --dx)",
+            )
         } else {
             if args.dx.is_some() {
                 return Err(UsageError("--dx goes with --spatial".into()).into());
             }
-            (args.t_col.clone(), None, "a time signal")
+            (
+                Some(args.t_col.clone()),
+                None,
+                "reading the time column to know fs (give --fs HZ for a signal without \
+                 one, or --spatial for a road profile)",
+            )
         };
         let opts = ProfileOptions {
-            x_col: Some(x_col.clone()),
+            x_col,
             value_cols: vec![args.column.clone()],
             optional_cols: 0,
             dx,
             resample: None,
         };
-        let reader = ProfileReader::open(&args.input, &opts).with_context(|| {
-            format!(
-                "reading {what} with its '{x_col}' column (give --fs HZ for a signal without a \
-                 time column, or --spatial for a road profile)"
-            )
-        })?;
+        let reader = ProfileReader::open(&args.input, &opts).context(hint)?;
         let fs = 1.0 / reader.dx();
         (Source::Profile(Box::new(reader)), fs)
     };
     let welch = usage(Welch::new(fs, &cfg), "sampling rate")?;
     let mut stream = welch.stream();
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    let mut first_line = None;
     while let Some((line, v)) = src.next()? {
-        first_line.get_or_insert(line);
         lo = lo.min(v);
         hi = hi.max(v);
         stream

@@ -362,6 +362,35 @@ fn road_to_spatial_psd_and_classify_pipeline() {
         ],
         Some(road.as_bytes()),
     ));
+    // The same heights without an x column, spacing from --dx: same PSD.
+    let z_only: String = std::iter::once("z".to_string())
+        .chain(
+            road.lines()
+                .skip(1)
+                .map(|l| l.split(',').nth(1).unwrap().to_string()),
+        )
+        .collect::<Vec<_>>()
+        .join("\n");
+    let out2 = ok(
+        &[
+            "psd",
+            "-",
+            "--column",
+            "z",
+            "--spatial",
+            "--dx",
+            "0.05",
+            "--nperseg",
+            "2048",
+        ],
+        Some(z_only.as_bytes()),
+    );
+    let (_, rows2) = parse(&out2);
+    assert_eq!(rows2.len(), rows.len());
+    for (a, b) in rows.iter().zip(&rows2) {
+        assert!((a[0] - b[0]).abs() <= 1e-9 * a[0].max(1.0));
+        assert!((a[1] - b[1]).abs() <= 1e-9 * a[1]);
+    }
     // Frequencies in cycles/m: Nyquist 10, resolution 1/(2048 * 0.05).
     assert!((rows.last().unwrap()[0] - 10.0).abs() < 1e-9);
     assert!((rows[1][0] - 1.0 / 102.4).abs() < 1e-12);
