@@ -6,7 +6,7 @@ use std::io::Write;
 
 use anyhow::{Context, Result, bail};
 use envsim::road::{ClassifyConfig, IsoClass, classify_with};
-use envsim::spectral::{Detrend, Scaling, Welch, WelchConfig, Window};
+use envsim::spectral::{Detrend, Scaling, Welch, WelchConfig, Window, third_octave_bands};
 
 use crate::UsageError;
 use crate::io::{ColumnReader, CsvOut, ProfileOptions, ProfileReader};
@@ -20,6 +20,7 @@ Examples:
 The sampling rate: --fs HZ for a signal without a time column; --spatial for a
 road profile (fs = 1/dx from the x column, frequencies in cycles/m, PSD in m^3);
 neither: fs = 1/dt from the uniformly spaced time column 't' (--t-col to name it).
+With --third-octave: centre,lower,upper,mean_square,rms per base-10 band.
 Output: f,psd (one-sided, density m^2/Hz-style units or, with --scaling spectrum,
 power per bin). The input is streamed: memory stays O(nperseg).";
 
@@ -66,6 +67,10 @@ pub struct PsdArgs {
     /// Scaling: density (units^2/Hz) or spectrum (units^2).
     #[arg(long, default_value = "density")]
     pub scaling: String,
+    /// Write one-third-octave bands instead of the PSD:
+    /// `centre,lower,upper,mean_square,rms` (base-10 bands inside the spectrum).
+    #[arg(long)]
+    pub third_octave: bool,
     /// Output CSV (default: standard output).
     #[arg(long, short = 'o')]
     pub output: Option<String>,
@@ -173,6 +178,21 @@ pub fn run_psd(args: PsdArgs) -> Result<()> {
         );
     }
     let psd = stream.finish()?;
+    if args.third_octave {
+        let bands = third_octave_bands(&psd.freq, &psd.values).with_context(|| {
+            format!(
+                "{name}: no one-third-octave band fits in the spectrum (use a larger --nperseg)"
+            )
+        })?;
+        let mut out = CsvOut::create(
+            args.output.as_deref(),
+            &["centre", "lower", "upper", "mean_square", "rms"],
+        )?;
+        for b in &bands {
+            out.row(&[b.centre, b.lower, b.upper, b.mean_square, b.rms()])?;
+        }
+        return out.finish();
+    }
     let mut out = CsvOut::create(args.output.as_deref(), &["f", "psd"])?;
     for (f, p) in psd.freq.iter().zip(&psd.values) {
         out.row(&[*f, *p])?;

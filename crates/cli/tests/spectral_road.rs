@@ -6,7 +6,7 @@ use std::io::Write;
 use std::process::{Command, Output, Stdio};
 
 use envsim::road::{Iso8608Params, IsoClass, iso8608};
-use envsim::spectral::{Welch, WelchConfig};
+use envsim::spectral::{Welch, WelchConfig, third_octave_bands};
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_envsim"))
@@ -535,4 +535,26 @@ fn road_filter_simulate_psd_pipeline() {
         );
     }
     assert!((psd.last().unwrap()[0] - fs / 2.0).abs() < 1e-6);
+    // One-third-octave bands of the same spectrum.
+    let out = ok(
+        &[
+            "psd",
+            "-",
+            "--column",
+            "fz",
+            "--nperseg",
+            "512",
+            "--third-octave",
+        ],
+        Some(sim.as_bytes()),
+    );
+    let (h, bands) = parse(&out);
+    assert_eq!(h, ["centre", "lower", "upper", "mean_square", "rms"]);
+    let want = third_octave_bands(&want.freq, &want.values).unwrap();
+    assert_eq!(bands.len(), want.len());
+    for (r, b) in bands.iter().zip(&want) {
+        assert_eq!((r[0], r[1], r[2]), (b.centre, b.lower, b.upper));
+        assert!((r[3] - b.mean_square).abs() <= 1e-9 * b.mean_square);
+        assert!((r[4] - b.rms()).abs() <= 1e-9 * b.rms());
+    }
 }
