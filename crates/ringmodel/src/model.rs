@@ -16,6 +16,9 @@ pub(crate) struct Input {
     pub cos: f64,
     /// `k_vr cos²α + k_cr sin²α`, N/m.
     pub k_eff: f64,
+    /// The static-compression force at this stiffness, `F0 k_eff / k_vr`, N
+    /// (exactly `F0` on a flat road).
+    pub f_pre: f64,
 }
 
 /// A validated, ready-to-run chain model built from [`TyreParams`].
@@ -214,15 +217,18 @@ impl Model {
                 wdot,
                 cos: 1.0,
                 k_eff: self.k_vr,
+                f_pre: self.f0,
             };
         }
         let b2 = beta * beta;
         let inv = 1.0 / (1.0 + b2);
+        let k_eff = (self.k_vr + self.k_cr * b2) * inv;
         Input {
             w,
             wdot,
             cos: inv.sqrt(),
-            k_eff: (self.k_vr + self.k_cr * b2) * inv,
+            k_eff,
+            f_pre: self.f0 * (k_eff / self.k_vr),
         }
     }
 
@@ -235,7 +241,7 @@ impl Model {
         if self.f0 + self.k_vr * dz <= 0.0 {
             return 0.0;
         }
-        let fn_ = self.f0 * (inp.k_eff / self.k_vr) + inp.k_eff * dz + self.c_vr * (inp.wdot - vb);
+        let fn_ = inp.f_pre + inp.k_eff * dz + self.c_vr * (inp.wdot - vb);
         if fn_ > 0.0 { fn_ * inp.cos } else { 0.0 }
     }
 

@@ -366,8 +366,7 @@ impl Stepper {
         let zb = z[n - 1];
         let vb = v[n - 1];
         let fz = if on {
-            (m.f0 * (inp.k_eff / m.k_vr) + inp.k_eff * (inp.w - zb) + m.c_vr * (inp.wdot - vb))
-                * inp.cos
+            (inp.f_pre + inp.k_eff * (inp.w - zb) + m.c_vr * (inp.wdot - vb)) * inp.cos
         } else {
             0.0
         };
@@ -436,9 +435,7 @@ impl Stepper {
             }
             let zb = z1[n - 1];
             let gap_closed = m.f0 + m.k_vr * (in1.w - zb) > 0.0;
-            let fn_ = m.f0 * (in1.k_eff / m.k_vr)
-                + in1.k_eff * (in1.w - zb)
-                + m.c_vr * (in1.wdot - v1[n - 1]);
+            let fn_ = in1.f_pre + in1.k_eff * (in1.w - zb) + m.c_vr * (in1.wdot - v1[n - 1]);
             let consistent = if on {
                 gap_closed && fn_ >= 0.0
             } else {
@@ -630,7 +627,7 @@ impl Model {
         let n = self.n;
         sys.k[(n - 1, n - 1)] += inp.cos * inp.k_eff - self.k_vr;
         let mut rhs = nalgebra::DVector::zeros(n);
-        rhs[n - 1] = inp.cos * self.f0 * (inp.k_eff / self.k_vr) - self.f0;
+        rhs[n - 1] = inp.cos * inp.f_pre - self.f0;
         let z = sys.k.lu().solve(&rhs).ok_or(Error::NoEquilibrium)?;
         for j in 0..n {
             s.z[j] = z[j];
