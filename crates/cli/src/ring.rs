@@ -132,8 +132,8 @@ pub struct SimulateArgs {
     /// Speed V, m/s (> 0): the road is read at x = V t.
     #[arg(long, value_name = "V", allow_negative_numbers = true)]
     pub speed: f64,
-    /// Integration step, s (default dx/V; a smaller step sub-steps, output stays
-    /// one row per road sample).
+    /// Largest integration step, s (default dx/V). The step used divides the
+    /// sample period dx/V, so the output stays one row per road sample.
     #[arg(long, value_name = "S")]
     pub dt: Option<f64>,
     /// Integrator.
