@@ -3,6 +3,31 @@
 import numpy as np
 import numpy.typing as npt
 
+__all__ = [
+    "EnvsimError",
+    "R0",
+    "__version__",
+    "band_rms",
+    "cam_params",
+    "classify",
+    "classify_details",
+    "coherence",
+    "csd",
+    "filter",
+    "frf_h1",
+    "iso8608_road",
+    "modes",
+    "obstacle_road",
+    "periodogram",
+    "rigid_wheel",
+    "simulate",
+    "study",
+    "tandem_cam",
+    "third_octave_bands",
+    "tyre_params",
+    "welch",
+]
+
 __version__: str
 
 class EnvsimError(ValueError):
