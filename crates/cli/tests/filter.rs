@@ -1,90 +1,24 @@
 //! `envsim filter` end to end: the real binary against the library, streaming
 //! from stdin, every bad-input case, usage errors and a closed pipe.
 
-use std::io::{BufRead, BufReader, Write};
-use std::path::PathBuf;
-use std::process::{Command, Stdio};
+use std::io::{BufRead, BufReader};
+use std::process::Stdio;
 
-use assert_cmd::cargo::CommandCargoExt;
 use envsim::envelope::{CamParams, Envelope, Model, R0};
 
-fn bin() -> Command {
-    Command::cargo_bin("envsim").unwrap()
-}
-
-fn example() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/data/road.csv")
-}
-
-fn tmp(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("envsim-filter-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
+mod common;
+use common::{bin, example, example_xz, ok, tmp};
 
 /// Parses `x,z,w,beta` output (skipping the header) into columns.
-fn parse(out: &[u8]) -> (Vec<String>, Vec<[f64; 4]>) {
-    let text = std::str::from_utf8(out).unwrap();
-    let mut lines = text.lines();
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| {
-            let v: Vec<f64> = l.split(',').map(|f| f.parse().unwrap()).collect();
-            [v[0], v[1], v[2], v[3]]
-        })
-        .collect();
+fn parse(out: &(impl AsRef<[u8]> + ?Sized)) -> (Vec<String>, Vec<[f64; 4]>) {
+    let (header, rows) = common::parse(out);
+    let rows = rows.iter().map(|v| [v[0], v[1], v[2], v[3]]).collect();
     (header, rows)
-}
-
-fn example_z() -> (Vec<f64>, Vec<f64>) {
-    let text = std::fs::read_to_string(example()).unwrap();
-    text.lines()
-        .filter(|l| !l.starts_with('#') && !l.starts_with('x'))
-        .map(|l| {
-            let mut it = l.split(',').map(|f| f.parse::<f64>().unwrap());
-            (it.next().unwrap(), it.next().unwrap())
-        })
-        .unzip()
-}
-
-fn run_ok(args: &[&str], stdin: Option<&[u8]>) -> Vec<u8> {
-    let mut cmd = bin();
-    cmd.args(args);
-    let out = match stdin {
-        Some(data) => {
-            let mut child = cmd
-                .stdin(Stdio::piped())
-                .stdout(Stdio::piped())
-                .stderr(Stdio::piped())
-                .spawn()
-                .unwrap();
-            let mut sin = child.stdin.take().unwrap();
-            let data = data.to_vec();
-            let writer = std::thread::spawn(move || sin.write_all(&data));
-            let out = child.wait_with_output().unwrap();
-            writer.join().unwrap().unwrap();
-            out
-        }
-        None => cmd.output().unwrap(),
-    };
-    assert!(
-        out.status.success(),
-        "envsim {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out.stdout
 }
 
 #[test]
 fn matches_the_library_for_every_model() {
-    let (x, z) = example_z();
+    let (x, z) = example_xz();
     let dx = 0.005;
     let path = example();
     let path = path.to_str().unwrap();
@@ -118,7 +52,7 @@ fn matches_the_library_for_every_model() {
     ] {
         let mut all = vec!["filter", path];
         all.extend(&args);
-        let (header, rows) = parse(&run_ok(&all, None));
+        let (header, rows) = parse(&ok(&all, None));
         assert_eq!(header, ["x", "z", "w", "beta"]);
         let want = Envelope::new(model, dx).unwrap().apply(&z).unwrap();
         assert_eq!(rows.len(), z.len(), "{args:?}");
@@ -135,9 +69,9 @@ fn matches_the_library_for_every_model() {
 #[test]
 fn stdin_streaming_equals_file_input_and_default_is_dec() {
     let data = std::fs::read(example()).unwrap();
-    let from_stdin = run_ok(&["filter", "-"], Some(&data));
-    let from_stdin_implicit = run_ok(&["filter"], Some(&data));
-    let from_file = run_ok(
+    let from_stdin = ok(&["filter", "-"], Some(&data));
+    let from_stdin_implicit = ok(&["filter"], Some(&data));
+    let from_file = ok(
         &["filter", example().to_str().unwrap(), "--model", "dec"],
         None,
     );
@@ -147,11 +81,11 @@ fn stdin_streaming_equals_file_input_and_default_is_dec() {
 
 #[test]
 fn headerless_single_column_with_dx_and_output_file() {
-    let (_, z) = example_z();
+    let (_, z) = example_xz();
     let text: String = z.iter().map(|v| format!("{v}\n")).collect();
     let p = tmp("single.txt", &text);
     let out = std::env::temp_dir().join(format!("envsim-filter-out-{}.csv", std::process::id()));
-    run_ok(
+    ok(
         &[
             "filter",
             p.to_str().unwrap(),
@@ -183,7 +117,7 @@ fn named_columns_and_resampling() {
         "named.csv",
         "# survey\nDist,speed,Height\n0,1,0\n0.5,1,0.01\n2,1,0.04\n3,1,0.04\n",
     );
-    let out = run_ok(
+    let out = ok(
         &[
             "filter",
             p.to_str().unwrap(),

@@ -1,86 +1,29 @@
 //! `envsim simulate`, `modes`, `params` end to end: the real binary against
 //! the library, raw and effective roads, stdin, bad input and usage errors.
 
-use std::io::Write;
 use std::path::PathBuf;
-use std::process::{Command, Output, Stdio};
 
-use assert_cmd::cargo::CommandCargoExt;
 use envsim::envelope::{CamParams, Envelope, Model as EnvModel, R0};
 use envsim::pipeline::simulate_road;
 use envsim::ringmodel::{Integrator, Model, RoadSample, SimOptions, TyreParams, simulate};
 
-fn bin() -> Command {
-    Command::cargo_bin("envsim").unwrap()
+mod common;
+use common::{example, example_xz, parse, stderr, tmp};
+
+fn run(args: &[&str]) -> std::process::Output {
+    common::run(args, None)
 }
 
-fn example() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/data/road.csv")
-}
-
-fn tmp(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("envsim-ring-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
-
-fn run(args: &[&str]) -> Output {
-    bin().args(args).output().unwrap()
-}
-
-fn run_stdin(args: &[&str], input: &str) -> Output {
-    let mut child = bin()
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.as_bytes())
-        .unwrap();
-    child.wait_with_output().unwrap()
-}
-
-/// Header and numeric rows of a CSV output.
-fn parse(out: &[u8]) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::str::from_utf8(out).unwrap();
-    let mut lines = text.lines();
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|f| f.parse().unwrap()).collect())
-        .collect();
-    (header, rows)
+/// Runs with `input` on stdin, asserting that all of it could be written.
+fn run_stdin(args: &[&str], input: &str) -> std::process::Output {
+    let (out, fed) = common::spawn(args, Some(input.as_bytes()));
+    fed.unwrap();
+    out
 }
 
 fn column(header: &[String], rows: &[Vec<f64>], name: &str) -> Vec<f64> {
     let i = header.iter().position(|h| h == name).unwrap();
     rows.iter().map(|r| r[i]).collect()
-}
-
-fn example_xz() -> (Vec<f64>, Vec<f64>) {
-    let text = std::fs::read_to_string(example()).unwrap();
-    text.lines()
-        .filter(|l| !l.starts_with('#') && !l.starts_with('x'))
-        .map(|l| {
-            let mut it = l.split(',').map(|f| f.parse::<f64>().unwrap());
-            (it.next().unwrap(), it.next().unwrap())
-        })
-        .unzip()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 #[test]

@@ -2,74 +2,15 @@
 //! against the library (bit for bit through the shortest round-trip CSV) and
 //! against analytic values.
 
-use std::io::Write;
-use std::process::{Command, Output, Stdio};
-
 use envsim::road::{Iso8608Params, IsoClass, iso8608};
 use envsim::spectral::{Welch, WelchConfig, third_octave_bands};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_envsim"))
-}
+mod common;
+use common::{fails, ok, parse};
 
-fn run(args: &[&str], stdin: Option<&[u8]>) -> Output {
-    let mut cmd = bin();
-    cmd.args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped());
-    let mut child = cmd.spawn().expect("envsim runs");
-    // Feed stdin from a thread while the output is read, so that a child that
-    // writes before it has read everything cannot deadlock on a full pipe.
-    let mut si = child.stdin.take().unwrap();
-    let data = stdin.map(<[u8]>::to_vec);
-    let feeder = std::thread::spawn(move || {
-        if let Some(d) = data {
-            // A child that exits early closes its stdin: not an error here.
-            let _ = si.write_all(&d);
-        }
-    });
-    let out = child.wait_with_output().unwrap();
-    feeder.join().unwrap();
-    out
-}
-
-fn ok(args: &[&str], stdin: Option<&[u8]>) -> String {
-    let out = run(args, stdin);
-    assert!(
-        out.status.success(),
-        "envsim {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
-
-fn fails(args: &[&str], stdin: Option<&[u8]>, code: i32, needle: &str) {
-    let out = run(args, stdin);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(code), "envsim {args:?}: {err}");
-    assert!(
-        err.contains(needle),
-        "envsim {args:?}: {err:?} lacks {needle:?}"
-    );
-    assert!(!err.contains("panicked"), "{err}");
-}
-
-fn parse(csv: &str) -> (Vec<String>, Vec<Vec<f64>>) {
-    let mut lines = csv.lines();
-    let header = lines.next().unwrap().split(',').map(String::from).collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
-        .collect();
-    (header, rows)
-}
-
+/// [`common::tmp`] as a path string.
 fn tmp(name: &str, text: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("envsim-spectral-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.to_string_lossy().into_owned()
+    common::tmp(name, text).to_string_lossy().into_owned()
 }
 
 #[test]
