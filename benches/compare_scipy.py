@@ -5,7 +5,7 @@ Usage: python benches/compare_scipy.py [--quick] [--only envelope,ring,spectral,
 
 Each section lives in ``benches/scipy_cmp/<section>.py`` and defines
 ``run(report, quick)``; it times envsim and the reference implementation on the
-same inputs with :func:`timeit` (best of several repeats) and calls
+same inputs with :func:`scipy_cmp.timeit` (best of several repeats) and calls
 ``report.row(...)``. The table printed at the end gives ratios (reference time
 divided by envsim time), which are what the README quotes: absolute times on a
 shared machine are noise, ratios measured in one process are not.
@@ -17,19 +17,10 @@ import argparse
 import importlib
 import os
 import sys
-import time
+
+from scipy_cmp import timeit  # noqa: F401  (the sections' timer, defined in scipy_cmp/__init__.py)
 
 SECTIONS = ["envelope", "ring", "spectral", "cli"]
-
-
-def timeit(fn, repeat: int = 3) -> float:
-    """Best wall time of ``repeat`` calls of ``fn`` (seconds)."""
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
 
 
 class Report:

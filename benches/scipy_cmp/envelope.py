@@ -15,21 +15,11 @@ The road is an ISO 8608 class D profile (random-phase harmonics, numpy) at 1 mm.
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 from scipy import ndimage
 
 import envsim
-
-
-def timeit(fn, repeat: int = 3) -> float:
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+from scipy_cmp import timeit
 
 
 def iso_road(n: int, dx: float, gd_n0: float = 1024e-6, seed: int = 8608) -> np.ndarray:

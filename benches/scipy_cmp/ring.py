@@ -10,13 +10,12 @@ time is scaled per step to the full size; the case name says so.
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import scipy.integrate as si
 import scipy.signal as ss
 
 import envsim
+from scipy_cmp import timeit
 
 
 def _system():
@@ -38,15 +37,6 @@ def _road(n: int, dx: float) -> np.ndarray:
     return 2e-4 * (np.sin(8.0 * x) + 0.5 * np.sin(45.0 * x))
 
 
-def _best(fn, repeat: int = 3) -> float:
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
-
-
 def run(report, quick: bool) -> None:
     n = 100_000 if quick else 1_000_000
     n_ivp = 2_000 if quick else 20_000
@@ -62,10 +52,10 @@ def run(report, quick: bool) -> None:
     err = np.abs(ex["z_belt"] - y[:, 0]).max() / np.abs(y[:, 0]).max()
     assert err < 1e-9, err
 
-    lsim_s = _best(lambda: ss.lsim((A, B, C, D), w, t), repeat=1 if not quick else 2)
+    lsim_s = timeit(lambda: ss.lsim((A, B, C, D), w, t), repeat=1 if not quick else 2)
     size = f"{n:.0e} steps".replace("+0", "")
     for integ in ("exact", "rk4", "implicit"):
-        es = _best(lambda: envsim.simulate(w, dx=dx, speed=speed, integrator=integ))
+        es = timeit(lambda: envsim.simulate(w, dx=dx, speed=speed, integrator=integ))
         report.row("ring", f"{integ}, {size}", es, "scipy.signal.lsim", lsim_s, ">= 20x" if integ == "exact" else "")
 
     # solve_ivp(RK45), input interpolated linearly like envsim's road
@@ -77,9 +67,9 @@ def run(report, quick: bool) -> None:
         wv = wi[k] + slope[k] * (tt - ti[k])
         return A @ x + B[:, 0] * wv
 
-    ivp_s = _best(lambda: si.solve_ivp(rhs, (0.0, ti[-1]), [0.0, 0.0], method="RK45", t_eval=ti, max_step=h), repeat=1)
+    ivp_s = timeit(lambda: si.solve_ivp(rhs, (0.0, ti[-1]), [0.0, 0.0], method="RK45", t_eval=ti, max_step=h), repeat=1)
     ivp_scaled = ivp_s * (n - 1) / (n_ivp - 1)
-    es = _best(lambda: envsim.simulate(w, dx=dx, speed=speed, integrator="rk4"))
+    es = timeit(lambda: envsim.simulate(w, dx=dx, speed=speed, integrator="rk4"))
     report.row(
         "ring",
         f"rk4, {size} (solve_ivp timed on {n_ivp}, scaled)",

@@ -14,21 +14,11 @@ the numpy road is checked for its mean square, its phases being numpy's own).
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import scipy.signal as ss
 
 import envsim
-
-
-def _best(fn, repeat: int = 3) -> float:
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+from scipy_cmp import timeit
 
 
 def _numpy_iso_road(gd_n0: float, length: float, dx: float, seed: int) -> np.ndarray:
@@ -56,8 +46,8 @@ def run(report, quick: bool) -> None:
         f, p = envsim.welch(x, fs=1000.0, **kw)
         f2, p2 = ss.welch(x, fs=1000.0, **kw)
         np.testing.assert_allclose(p, p2, rtol=1e-9, atol=1e-12 * p2.max())
-        te = _best(lambda: envsim.welch(x, fs=1000.0, **kw))
-        ts = _best(lambda: ss.welch(x, fs=1000.0, **kw))
+        te = timeit(lambda: envsim.welch(x, fs=1000.0, **kw))
+        ts = timeit(lambda: ss.welch(x, fs=1000.0, **kw))
         report.row("spectral", f"welch {n:.0e} samples, nperseg 4096, {label}", te, "scipy.signal.welch", ts,
                    ">= 3x" if label.startswith("hann") else "")
 
@@ -66,11 +56,11 @@ def run(report, quick: bool) -> None:
     _, c1 = envsim.csd(x[:m], y, fs=1000.0, nperseg=4096)
     _, c2 = ss.csd(x[:m], y, fs=1000.0, nperseg=4096)
     np.testing.assert_allclose(c1, c2, rtol=1e-9, atol=1e-12 * np.abs(c2).max())
-    te = _best(lambda: envsim.csd(x[:m], y, fs=1000.0, nperseg=4096))
-    ts = _best(lambda: ss.csd(x[:m], y, fs=1000.0, nperseg=4096))
+    te = timeit(lambda: envsim.csd(x[:m], y, fs=1000.0, nperseg=4096))
+    ts = timeit(lambda: ss.csd(x[:m], y, fs=1000.0, nperseg=4096))
     report.row("spectral", f"csd {m:.0e} samples, nperseg 4096", te, "scipy.signal.csd", ts)
-    te = _best(lambda: envsim.coherence(x[:m], y, fs=1000.0, nperseg=4096))
-    ts = _best(lambda: ss.coherence(x[:m], y, fs=1000.0, nperseg=4096))
+    te = timeit(lambda: envsim.coherence(x[:m], y, fs=1000.0, nperseg=4096))
+    ts = timeit(lambda: ss.coherence(x[:m], y, fs=1000.0, nperseg=4096))
     report.row("spectral", f"coherence {m:.0e} samples, nperseg 4096", te, "scipy.signal.coherence", ts)
 
     length = 200.0 if quick else 1000.0
@@ -79,6 +69,6 @@ def run(report, quick: bool) -> None:
     zn = _numpy_iso_road(gd, length, 0.005, 1)
     assert len(z) == len(zn)
     np.testing.assert_allclose(np.mean(z[:-1] ** 2), np.mean(zn[:-1] ** 2), rtol=1e-9)
-    te = _best(lambda: envsim.iso8608_road("D", length=length, dx=0.005, seed=1))
-    tn = _best(lambda: _numpy_iso_road(gd, length, 0.005, 1))
+    te = timeit(lambda: envsim.iso8608_road("D", length=length, dx=0.005, seed=1))
+    tn = timeit(lambda: _numpy_iso_road(gd, length, 0.005, 1))
     report.row("spectral", f"ISO 8608 road {len(z)} samples (irfft)", te, "numpy irfft synthesis", tn)
