@@ -4,9 +4,10 @@
 use std::collections::VecDeque;
 
 use anyhow::{Context, Result};
-use envsim::envelope::{CamParams, Envelope, Error as EnvError, FNOMIN, Model, R0, TyreGeometry};
+use envsim::envelope::{Envelope, Error as EnvError, FNOMIN, Model};
 
 use crate::UsageError;
+use crate::envopts::{CamSource, EnvelopeOptions, Kind};
 use crate::io::{CsvOut, ProfileOptions, ProfileReader};
 
 const EXAMPLES: &str = "\
@@ -134,38 +135,30 @@ pub fn model_from_args(a: &FilterArgs) -> Result<Model> {
             }
         }
     }
-    Ok(match a.model {
-        ModelArg::Scp => Model::Scp,
-        ModelArg::Rwf => Model::Rwf {
-            radius: a.radius.unwrap_or(R0),
+    let opts = EnvelopeOptions {
+        kind: match a.model {
+            ModelArg::Scp => Kind::Scp,
+            ModelArg::Rwf => Kind::Rwf,
+            ModelArg::Dec => Kind::Dec,
         },
-        ModelArg::Dec => {
-            let mut cam = match a.contact_length {
-                ContactLength::Tno => {
-                    let load = a.load.unwrap_or(FNOMIN);
-                    if load <= 0.0 {
-                        return Err(UsageError(format!("--load must be > 0 N, got {load}")).into());
-                    }
-                    TyreGeometry::tno_205_60_r15().cam(load)
-                }
-                ContactLength::Paper => {
-                    CamParams::paper_at(a.load.unwrap_or(2500.0), a.zeta.unwrap_or(0.7))
-                }
-            };
-            if let Some(v) = a.a_e {
-                cam.a_e = v;
-            }
-            if let Some(v) = a.b_e {
-                cam.b_e = v;
-            }
-            if let Some(v) = a.c_e {
-                cam.c_e = v;
-            }
-            if let Some(v) = a.l_s {
-                cam.l_s = v;
-            }
-            Model::Dec(cam)
+        radius: a.radius,
+        cam: match a.contact_length {
+            ContactLength::Tno => CamSource::Tno,
+            ContactLength::Paper => CamSource::Paper,
+        },
+        load: a.load,
+        zeta: a.zeta,
+        a_e: a.a_e,
+        b_e: a.b_e,
+        c_e: a.c_e,
+        l_s: a.l_s,
+    };
+    opts.model(|| {
+        let load = a.load.unwrap_or(FNOMIN);
+        if load <= 0.0 {
+            return Err(UsageError(format!("--load must be > 0 N, got {load}")).into());
         }
+        Ok(load)
     })
 }
 

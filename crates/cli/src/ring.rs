@@ -4,13 +4,14 @@
 
 use anyhow::{Context, Result, bail};
 
-use envsim::envelope::{CamParams, Envelope, Model as EnvModel, R0, TyreGeometry};
+use envsim::envelope::{Envelope, Model as EnvModel};
 use envsim::pipeline::RoadSimulation;
 use envsim::ringmodel::{
     Integrator, Model, PRESETS, RoadSample, SimOptions, Simulator, TopKind, TyreParams,
 };
 
 use crate::UsageError;
+use crate::envopts::{CamSource, EnvelopeOptions, Kind};
 use crate::io::{CsvOut, ProfileOptions, ProfileReader};
 
 const SIMULATE_EXAMPLES: &str = "\
@@ -182,37 +183,27 @@ pub struct SimulateArgs {
     pub output: Option<String>,
 }
 
+/// The envelope model of a raw road; the TNO cam is taken at `load`.
 fn envelope_model(args: &SimulateArgs, load: f64) -> Result<EnvModel> {
-    let choice = args.model.unwrap_or(EnvelopeChoice::Dec);
-    Ok(match choice {
-        EnvelopeChoice::Scp => EnvModel::Scp,
-        EnvelopeChoice::Rwf => EnvModel::Rwf {
-            radius: args.radius.unwrap_or(R0),
+    let opts = EnvelopeOptions {
+        kind: match args.model.unwrap_or(EnvelopeChoice::Dec) {
+            EnvelopeChoice::Scp => Kind::Scp,
+            EnvelopeChoice::Rwf => Kind::Rwf,
+            EnvelopeChoice::Dec => Kind::Dec,
         },
-        EnvelopeChoice::Dec => {
-            let geo = TyreGeometry::tno_205_60_r15();
-            let mut cam = match args.contact_length {
-                CamChoice::Tno => geo.cam(load),
-                CamChoice::Paper => CamParams::paper_at(
-                    args.source.load.unwrap_or(2500.0),
-                    args.zeta.unwrap_or(0.7),
-                ),
-            };
-            if let Some(v) = args.a_e {
-                cam.a_e = v;
-            }
-            if let Some(v) = args.b_e {
-                cam.b_e = v;
-            }
-            if let Some(v) = args.c_e {
-                cam.c_e = v;
-            }
-            if let Some(v) = args.l_s {
-                cam.l_s = v;
-            }
-            EnvModel::Dec(cam)
-        }
-    })
+        radius: args.radius,
+        cam: match args.contact_length {
+            CamChoice::Tno => CamSource::Tno,
+            CamChoice::Paper => CamSource::Paper,
+        },
+        load: args.source.load,
+        zeta: args.zeta,
+        a_e: args.a_e,
+        b_e: args.b_e,
+        c_e: args.c_e,
+        l_s: args.l_s,
+    };
+    opts.model(|| Ok(load))
 }
 
 /// `envsim simulate`.
