@@ -71,15 +71,10 @@ fn resolve_params(params: Option<&Bound<'_, PyAny>>) -> PyResult<TyreParams> {
     if obj.is_none() {
         return Ok(TyreParams::tno_205_60_r15());
     }
-    let from_file = |path: String| -> PyResult<TyreParams> {
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| bad_input(format!("cannot read parameter file {path}: {e}")))?;
-        TyreParams::from_toml_str(&text).map_err(|e| bad_input(format!("{path}: {e}")))
-    };
     if let Ok(s) = obj.cast::<PyString>() {
         let s: String = s.extract()?;
         if s.ends_with(".toml") {
-            return from_file(s);
+            return params_from_file(s);
         }
         return Ok(TyreParams::preset(&s).map_err(RingError::from)?);
     }
@@ -92,10 +87,23 @@ fn resolve_params(params: Option<&Bound<'_, PyAny>>) -> PyResult<TyreParams> {
         p.validate().map_err(RingError::from)?;
         return Ok(p);
     }
+    params_from_path_like(obj)
+}
+
+/// Reads a TOML parameter file.
+pub(crate) fn params_from_file(path: String) -> PyResult<TyreParams> {
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| bad_input(format!("cannot read parameter file {path}: {e}")))?;
+    TyreParams::from_toml_str(&text).map_err(|e| bad_input(format!("{path}: {e}")))
+}
+
+/// The last form of a `params` argument: an `os.PathLike` to a TOML file;
+/// anything else is an error.
+pub(crate) fn params_from_path_like(obj: &Bound<'_, PyAny>) -> PyResult<TyreParams> {
     let os = obj.py().import("os")?;
     if let Ok(path) = os.call_method1("fspath", (obj,)) {
         let path: String = path.str()?.extract()?;
-        return from_file(path);
+        return params_from_file(path);
     }
     Err(bad_input(
         "params must be None, a preset name, a path to a TOML file, or a dict",

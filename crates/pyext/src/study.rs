@@ -12,6 +12,7 @@ use envsim::study::{
 };
 
 use crate::error::bad_input;
+use crate::ring::{params_from_file, params_from_path_like};
 
 /// The study's error as a Python exception: `OSError` for a file that could
 /// not be written, `EnvsimError` (a `ValueError`) for everything else.
@@ -29,15 +30,10 @@ fn vehicle(params: Option<&Bound<'_, PyAny>>) -> PyResult<TyreParams> {
     let Some(obj) = params.filter(|o| !o.is_none()) else {
         return Ok(TyreParams::quarter_car());
     };
-    let from_file = |path: String| -> PyResult<TyreParams> {
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| bad_input(format!("cannot read parameter file {path}: {e}")))?;
-        TyreParams::from_toml_str(&text).map_err(|e| bad_input(format!("{path}: {e}")))
-    };
     if let Ok(s) = obj.cast::<PyString>() {
         let s: String = s.extract()?;
         if s.ends_with(".toml") {
-            return from_file(s);
+            return params_from_file(s);
         }
         return TyreParams::preset(&s).map_err(|e| bad_input(format!("params: {e}")));
     }
@@ -50,14 +46,7 @@ fn vehicle(params: Option<&Bound<'_, PyAny>>) -> PyResult<TyreParams> {
             .map_err(|e| bad_input(format!("params: {e}")))?;
         return Ok(p);
     }
-    let os = obj.py().import("os")?;
-    if let Ok(path) = os.call_method1("fspath", (obj,)) {
-        let path: String = path.str()?.extract()?;
-        return from_file(path);
-    }
-    Err(bad_input(
-        "params must be None, a preset name, a path to a TOML file, or a dict",
-    ))
+    params_from_path_like(obj)
 }
 
 /// Runs the reference study (ISO 8608 roads x SCP/RWF/DEC, quarter car with
