@@ -69,6 +69,17 @@ fn config(
 
 type F64Array<'py> = Bound<'py, PyArray1<f64>>;
 
+/// `(f, values)` of a real spectrum (the vectors are moved, not copied).
+fn freq_values(py: Python<'_>, s: sp::Spectrum) -> (F64Array<'_>, F64Array<'_>) {
+    (s.freq.into_pyarray(py), s.values.into_pyarray(py))
+}
+
+/// Complex values as a complex128 array.
+fn complex_array<'py>(py: Python<'py>, v: &[sp::Complex64]) -> Bound<'py, PyArray1<Complex64>> {
+    let v: Vec<Complex64> = v.iter().map(|c| Complex64::new(c.re, c.im)).collect();
+    v.into_pyarray(py)
+}
+
 /// A 1-D input converted to float64 if needed (lists, int arrays, ...).
 pub(crate) type In<'py> = PyArrayLike1<'py, f64, AllowTypeChange>;
 
@@ -95,7 +106,7 @@ fn welch<'py>(
     let p = py
         .detach(|| Welch::new(fs, &cfg)?.psd(&xs))
         .map_err(SpectralError)?;
-    Ok((p.freq.into_pyarray(py), p.values.into_pyarray(py)))
+    Ok(freq_values(py, p))
 }
 
 /// Cross spectral density `Pxy = mean(conj(X) Y)`, as `scipy.signal.csd`.
@@ -121,12 +132,8 @@ fn csd<'py>(
     let p = py
         .detach(|| Welch::new(fs, &cfg)?.csd(&xs, &ys))
         .map_err(SpectralError)?;
-    let v: Vec<Complex64> = p
-        .values
-        .iter()
-        .map(|c| Complex64::new(c.re, c.im))
-        .collect();
-    Ok((p.freq.into_pyarray(py), v.into_pyarray(py)))
+    let v = complex_array(py, &p.values);
+    Ok((p.freq.into_pyarray(py), v))
 }
 
 /// Magnitude-squared coherence `|Pxy|^2 / (Pxx Pyy)`, as
@@ -150,7 +157,7 @@ fn coherence<'py>(
     let p = py
         .detach(|| Welch::new(fs, &cfg)?.coherence(&xs, &ys))
         .map_err(SpectralError)?;
-    Ok((p.freq.into_pyarray(py), p.values.into_pyarray(py)))
+    Ok(freq_values(py, p))
 }
 
 /// FRF estimate `H1 = Pxy / Pxx` (input `x`, output `y`) and the coherence.
@@ -178,12 +185,8 @@ fn frf_h1<'py>(
     let r = py
         .detach(|| Welch::new(fs, &cfg)?.frf_h1(&xs, &ys))
         .map_err(SpectralError)?;
-    let h: Vec<Complex64> = r.h1.iter().map(|c| Complex64::new(c.re, c.im)).collect();
-    Ok((
-        r.freq.into_pyarray(py),
-        h.into_pyarray(py),
-        r.coherence.into_pyarray(py),
-    ))
+    let h = complex_array(py, &r.h1);
+    Ok((r.freq.into_pyarray(py), h, r.coherence.into_pyarray(py)))
 }
 
 /// Periodogram (one segment of the whole signal), as
@@ -209,7 +212,7 @@ fn periodogram<'py>(
     let p = py
         .detach(|| sp::periodogram(&xs, fs, &cfg))
         .map_err(SpectralError)?;
-    Ok((p.freq.into_pyarray(py), p.values.into_pyarray(py)))
+    Ok(freq_values(py, p))
 }
 
 /// RMS in the band `[lo, hi]`: `sqrt` of the integral of the PSD (trapezoids
