@@ -492,17 +492,22 @@ impl ProfileReader {
         }))
     }
 
+    /// `road.csv:1042: x is not increasing (12.34 after 12.35)`.
+    fn not_increasing(&self, prev: &Row, row: &Row) -> anyhow::Error {
+        anyhow!(
+            "{}:{}: {} is not increasing ({} after {})",
+            self.table.name(),
+            row.line,
+            self.x_name,
+            row.x,
+            prev.x
+        )
+    }
+
     fn check_spacing(&self, prev: &Row, row: &Row) -> Result<()> {
         let d = row.x - prev.x;
         if d <= 0.0 || !d.is_finite() {
-            bail!(
-                "{}:{}: {} is not increasing ({} after {})",
-                self.table.name(),
-                row.line,
-                self.x_name,
-                row.x,
-                prev.x
-            );
+            return Err(self.not_increasing(prev, row));
         }
         if let Some(dx) = self.first_spacing {
             if (d - dx).abs() > 1e-6 * dx {
@@ -541,14 +546,7 @@ impl ProfileReader {
                     }
                     Some(prev) => {
                         if row.x <= prev.x {
-                            bail!(
-                                "{}:{}: {} is not increasing ({} after {})",
-                                self.table.name(),
-                                row.line,
-                                self.x_name,
-                                row.x,
-                                prev.x
-                            );
+                            return Err(self.not_increasing(&prev, &row));
                         }
                         loop {
                             let xg = self.x0 + self.grid_k as f64 * step;
