@@ -125,6 +125,38 @@ pub struct OtherCam {
     pub metrics: ForceMetrics,
 }
 
+/// Road `z` through the envelope `model` and the vehicle; the PSD and the
+/// metrics are of the contact force from sample `first` on.
+fn model_run(
+    cfg: &StudyConfig,
+    name: &'static str,
+    model: &envsim_envelope::Model,
+    z: &[f64],
+    first: usize,
+    f_static: f64,
+) -> Result<ModelRun, Error> {
+    let eff = engine::filter(model, z, cfg.dx)?;
+    let fz = engine::simulate(
+        &cfg.vehicle,
+        &eff.w,
+        &eff.beta,
+        cfg.dx,
+        cfg.speed,
+        cfg.integrator,
+    )?;
+    let tail = &fz[first..];
+    let psd = engine::psd(tail, cfg.fs(), cfg.nperseg)?;
+    let metrics = ForceMetrics::new(tail, cfg.dx / cfg.speed, f_static, &psd)?;
+    Ok(ModelRun {
+        model: name,
+        w: eff.w,
+        beta: eff.beta,
+        fz,
+        psd,
+        metrics,
+    })
+}
+
 fn modes_of(p: &envsim_ringmodel::TyreParams) -> Result<Vec<(f64, f64)>, Error> {
     let m = RingModel::new(p)?.modes()?;
     Ok(m.freq_hz
@@ -190,26 +222,7 @@ pub fn compute(
                 &mut done,
             );
             let model = engine::envelope_model(name, f_static, cfg.cam);
-            let eff = engine::filter(&model, &z, cfg.dx)?;
-            let fz = engine::simulate(
-                &cfg.vehicle,
-                &eff.w,
-                &eff.beta,
-                cfg.dx,
-                cfg.speed,
-                cfg.integrator,
-            )?;
-            let tail = &fz[first..];
-            let psd = engine::psd(tail, cfg.fs(), cfg.nperseg)?;
-            let metrics = ForceMetrics::new(tail, cfg.dx / cfg.speed, f_static, &psd)?;
-            runs.push(ModelRun {
-                model: name,
-                w: eff.w,
-                beta: eff.beta,
-                fz,
-                psd,
-                metrics,
-            });
+            runs.push(model_run(cfg, name, &model, &z, first, f_static)?);
         }
         roads.push(RoadRun {
             class,
@@ -230,21 +243,11 @@ pub fn compute(
     let mut other_cam = Vec::new();
     for road in &roads {
         let model = envsim_envelope::Model::Dec(engine::cam_params(f_static, other));
-        let eff = engine::filter(&model, &road.z, cfg.dx)?;
-        let fz = engine::simulate(
-            &cfg.vehicle,
-            &eff.w,
-            &eff.beta,
-            cfg.dx,
-            cfg.speed,
-            cfg.integrator,
-        )?;
-        let tail = &fz[road.first..];
-        let psd = engine::psd(tail, cfg.fs(), cfg.nperseg)?;
+        let run = model_run(cfg, "dec", &model, &road.z, road.first, f_static)?;
         other_cam.push(OtherCam {
             class: road.class,
             cam: other,
-            metrics: ForceMetrics::new(tail, cfg.dx / cfg.speed, f_static, &psd)?,
+            metrics: run.metrics,
         });
     }
     tick("integrator check".into(), &mut done);
