@@ -752,15 +752,7 @@ impl Stream {
                 rest.push(h);
             }
             for h in rest {
-                let j = self.n_h;
-                self.hist[j & self.mask] = h;
-                self.n_h += 1;
-                if j >= self.ahead {
-                    let i = self.n_out;
-                    self.n_out += 1;
-                    let (hist, mask) = (&self.hist, self.mask);
-                    out.push(self.post.combine(i, j, |k| hist[k & mask]));
-                }
+                out.extend(self.feed(h));
             }
         }
         if self.n_h == 0 {
