@@ -61,16 +61,21 @@ fn to_json(obj: &Bound<'_, PyAny>) -> PyResult<serde_json::Value> {
     )))
 }
 
-/// Tyre parameters from `None` (default preset), a preset name, a path to a
-/// TOML file (`str` ending in `.toml` or an `os.PathLike`), or a dict with the
-/// TOML's structure.
+/// Tyre parameters from `None` (the default preset `tno-205-60-r15`), a preset
+/// name, a path to a TOML file (`str` ending in `.toml` or an `os.PathLike`),
+/// or a dict with the TOML's structure.
 fn resolve_params(params: Option<&Bound<'_, PyAny>>) -> PyResult<TyreParams> {
-    let Some(obj) = params else {
-        return Ok(TyreParams::tno_205_60_r15());
+    resolve_params_or(params, TyreParams::tno_205_60_r15)
+}
+
+/// As [`resolve_params`], with `default()` for `None`.
+pub(crate) fn resolve_params_or(
+    params: Option<&Bound<'_, PyAny>>,
+    default: fn() -> TyreParams,
+) -> PyResult<TyreParams> {
+    let Some(obj) = params.filter(|o| !o.is_none()) else {
+        return Ok(default());
     };
-    if obj.is_none() {
-        return Ok(TyreParams::tno_205_60_r15());
-    }
     if let Ok(s) = obj.cast::<PyString>() {
         let s: String = s.extract()?;
         if s.ends_with(".toml") {
@@ -91,7 +96,7 @@ fn resolve_params(params: Option<&Bound<'_, PyAny>>) -> PyResult<TyreParams> {
 }
 
 /// Reads a TOML parameter file.
-pub(crate) fn params_from_file(path: String) -> PyResult<TyreParams> {
+fn params_from_file(path: String) -> PyResult<TyreParams> {
     let text = std::fs::read_to_string(&path)
         .map_err(|e| bad_input(format!("cannot read parameter file {path}: {e}")))?;
     TyreParams::from_toml_str(&text).map_err(|e| bad_input(format!("{path}: {e}")))
@@ -99,7 +104,7 @@ pub(crate) fn params_from_file(path: String) -> PyResult<TyreParams> {
 
 /// The last form of a `params` argument: an `os.PathLike` to a TOML file;
 /// anything else is an error.
-pub(crate) fn params_from_path_like(obj: &Bound<'_, PyAny>) -> PyResult<TyreParams> {
+fn params_from_path_like(obj: &Bound<'_, PyAny>) -> PyResult<TyreParams> {
     let os = obj.py().import("os")?;
     if let Ok(path) = os.call_method1("fspath", (obj,)) {
         let path: String = path.str()?.extract()?;

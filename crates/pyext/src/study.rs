@@ -4,7 +4,6 @@ use std::path::PathBuf;
 
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyString};
 
 use envsim::ringmodel::TyreParams;
 use envsim::study::{
@@ -12,7 +11,7 @@ use envsim::study::{
 };
 
 use crate::error::bad_input;
-use crate::ring::{params_from_file, params_from_path_like};
+use crate::ring::resolve_params_or;
 
 /// The study's error as a Python exception: `OSError` for a file that could
 /// not be written, `EnvsimError` (a `ValueError`) for everything else.
@@ -25,28 +24,9 @@ fn to_py(e: StudyError) -> PyErr {
 
 /// The vehicle from `None` (the `quarter-car` preset), a preset name, a path
 /// to a TOML file (`str` ending in `.toml`, or an `os.PathLike`), or a dict
-/// with the TOML's structure.
+/// with the TOML's structure (the same forms as `simulate`'s `params`).
 fn vehicle(params: Option<&Bound<'_, PyAny>>) -> PyResult<TyreParams> {
-    let Some(obj) = params.filter(|o| !o.is_none()) else {
-        return Ok(TyreParams::quarter_car());
-    };
-    if let Ok(s) = obj.cast::<PyString>() {
-        let s: String = s.extract()?;
-        if s.ends_with(".toml") {
-            return params_from_file(s);
-        }
-        return TyreParams::preset(&s).map_err(|e| bad_input(format!("params: {e}")));
-    }
-    if let Ok(d) = obj.cast::<PyDict>() {
-        let json = obj.py().import("json")?;
-        let text: String = json.call_method1("dumps", (d,))?.extract()?;
-        let p: TyreParams =
-            serde_json::from_str(&text).map_err(|e| bad_input(format!("params dict: {e}")))?;
-        p.validate()
-            .map_err(|e| bad_input(format!("params: {e}")))?;
-        return Ok(p);
-    }
-    params_from_path_like(obj)
+    resolve_params_or(params, TyreParams::quarter_car)
 }
 
 /// Runs the reference study (ISO 8608 roads x SCP/RWF/DEC, quarter car with
