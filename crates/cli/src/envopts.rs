@@ -7,6 +7,8 @@
 //! [`EnvelopeOptions`] and call [`EnvelopeOptions::model`].
 
 use anyhow::Result;
+
+use crate::UsageError;
 use envsim::envelope::{CamParams, Model, R0, TyreGeometry};
 
 /// The paper cam's wheel load without `--load`, N (the seed paper's Fz).
@@ -59,6 +61,46 @@ pub struct EnvelopeOptions {
 }
 
 impl EnvelopeOptions {
+    /// Usage errors (exit 2) for options given with a model they do not apply
+    /// to, and for non-finite values. `load_is_cam_only` says whether `--load`
+    /// belongs to the cam alone (`filter`) or also to the tyre model
+    /// (`simulate`, where it is valid with every envelope).
+    pub fn check(&self, load_is_cam_only: bool) -> Result<()> {
+        let load = if load_is_cam_only { self.load } else { None };
+        let dec_opts = [
+            ("--load", load),
+            ("--zeta", self.zeta),
+            ("--a-e", self.a_e),
+            ("--b-e", self.b_e),
+            ("--c-e", self.c_e),
+            ("--l-s", self.l_s),
+        ];
+        if self.kind != Kind::Dec {
+            if let Some((flag, _)) = dec_opts.iter().find(|(_, v)| v.is_some()) {
+                return Err(UsageError(format!("{flag} applies to --model dec only")).into());
+            }
+            if self.cam != CamSource::Tno {
+                return Err(
+                    UsageError("--contact-length applies to --model dec only".into()).into(),
+                );
+            }
+        }
+        if self.kind != Kind::Rwf && self.radius.is_some() {
+            return Err(UsageError("--radius applies to --model rwf only".into()).into());
+        }
+        if self.cam == CamSource::Tno && self.zeta.is_some() {
+            return Err(UsageError("--zeta applies to --contact-length paper only".into()).into());
+        }
+        for (flag, v) in dec_opts.iter().chain(&[("--radius", self.radius)]) {
+            if let Some(v) = v {
+                if !v.is_finite() {
+                    return Err(UsageError(format!("{flag} must be finite, got {v}")).into());
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// The model. `tno_load` gives the TNO cam's wheel load (N); it is called
     /// only for `--model dec --contact-length tno`, so that its own errors
     /// arise only there. The values are not validated here

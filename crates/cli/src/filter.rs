@@ -106,35 +106,6 @@ pub struct FilterArgs {
 
 /// The model the options describe (usage errors for options of another model).
 pub fn model_from_args(a: &FilterArgs) -> Result<Model> {
-    let dec_opts = [
-        ("--load", a.load),
-        ("--zeta", a.zeta),
-        ("--a-e", a.a_e),
-        ("--b-e", a.b_e),
-        ("--c-e", a.c_e),
-        ("--l-s", a.l_s),
-    ];
-    if a.model != ModelArg::Dec {
-        if let Some((flag, _)) = dec_opts.iter().find(|(_, v)| v.is_some()) {
-            return Err(UsageError(format!("{flag} applies to --model dec only")).into());
-        }
-        if a.contact_length != ContactLength::Tno {
-            return Err(UsageError("--contact-length applies to --model dec only".into()).into());
-        }
-    }
-    if a.model != ModelArg::Rwf && a.radius.is_some() {
-        return Err(UsageError("--radius applies to --model rwf only".into()).into());
-    }
-    if a.contact_length == ContactLength::Tno && a.zeta.is_some() {
-        return Err(UsageError("--zeta applies to --contact-length paper only".into()).into());
-    }
-    for (flag, v) in dec_opts.iter().chain(&[("--radius", a.radius)]) {
-        if let Some(v) = v {
-            if !v.is_finite() {
-                return Err(UsageError(format!("{flag} must be finite, got {v}")).into());
-            }
-        }
-    }
     let opts = EnvelopeOptions {
         kind: match a.model {
             ModelArg::Scp => Kind::Scp,
@@ -153,6 +124,7 @@ pub fn model_from_args(a: &FilterArgs) -> Result<Model> {
         c_e: a.c_e,
         l_s: a.l_s,
     };
+    opts.check(true)?;
     opts.model(|| {
         let load = a.load.unwrap_or(FNOMIN);
         if load <= 0.0 {

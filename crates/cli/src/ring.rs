@@ -203,6 +203,7 @@ fn envelope_model(args: &SimulateArgs, load: f64) -> Result<EnvModel> {
         c_e: args.c_e,
         l_s: args.l_s,
     };
+    opts.check(false)?;
     opts.model(|| Ok(load))
 }
 

@@ -255,6 +255,28 @@ fn bad_input_and_usage_errors() {
         "3000",
     ]);
     assert_eq!(o.status.code(), Some(2));
+    // an envelope option of another model: usage, as in `envsim filter`
+    for (model, flag, value, needle) in [
+        ("scp", "--a-e", "0.3", "--a-e applies to --model dec only"),
+        (
+            "dec",
+            "--radius",
+            "0.3",
+            "--radius applies to --model rwf only",
+        ),
+        ("rwf", "--radius", "inf", "--radius must be finite"),
+    ] {
+        let o = run(&[
+            "simulate", ex, "--speed", "10", "--model", model, flag, value,
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{model} {flag}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{}", stderr(&o));
+    }
+    // --load is the tyre's load in simulate: valid with every envelope
+    let o = run(&[
+        "simulate", ex, "--speed", "10", "--model", "scp", "--load", "3000",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     // RK4 beyond its limit: data error, names the limit and the way out, no output rows
     let o = run(&["simulate", ex, "--speed", "0.5", "--model", "scp"]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
