@@ -29,9 +29,12 @@ class Report:
     def __init__(self) -> None:
         self.rows: list[tuple[str, str, float, str, float, str]] = []
 
-    def row(self, section: str, case: str, envsim_s: float, ref_name: str, ref_s: float, target: str = "") -> None:
+    def row(self, section: str, case: str, envsim_s: float, ref_name: str, ref_s: float, target: str = "",
+            unit: str = "s") -> None:
+        """One comparison; values are seconds (printed in ms), or quantities in ``unit`` (printed as they are)."""
         self.rows.append((section, case, envsim_s, ref_name, ref_s, target))
-        print(f"  {section:9s} {case:42s} envsim {envsim_s*1e3:10.2f} ms   {ref_name:28s} {ref_s*1e3:10.2f} ms"
+        scale, shown = (1e3, "ms") if unit == "s" else (1.0, unit)
+        print(f"  {section:9s} {case:42s} envsim {envsim_s*scale:10.2f} {shown}   {ref_name:28s} {ref_s*scale:10.2f} {shown}"
               f"   ratio {ref_s/envsim_s:8.1f}x  {target}", flush=True)
 
     def table(self) -> str:

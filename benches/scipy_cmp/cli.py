@@ -7,7 +7,7 @@
 * `--model rwf` vs `--model scp` on the same file: the filter must not be the
   bottleneck. Target: rwf <= 1.5x scp, i.e. the printed ratio >= 0.67.
 * Peak RSS (os.wait4 on the child) at 1e6 vs 3e6 rows: must not grow with the
-  file (the ratio column is RSS(1e6) / RSS(3e6); the "ms" columns show MB).
+  file (the ratio column is RSS(1e6) / RSS(3e6); printed in MB).
 
 The binary is $ENVSIM_BIN, or target/release/envsim of this checkout.
 """
@@ -113,5 +113,5 @@ def run(report, quick: bool = False) -> None:
     report.row("cli", f"filter --model rwf, {n_big:.0e} rows CSV", t_rwf, "pandas+scipy+to_csv", t_ref, ">= 5x")
     report.row("cli", f"filter --model dec, {n_big:.0e} rows CSV", t_dec, "pandas+scipy rwf+to_csv", t_ref, "(info)")
     report.row("cli", "rwf cost vs scp (same file)", t_rwf, "envsim filter --model scp", t_scp, ">= 0.67x (rwf <= 1.5x scp)")
-    report.row("cli", f"peak RSS MB: {n_big:.0e} rows (vs {n_small:.0e})", rss_big / 1e3, f"RSS MB at {n_small:.0e} rows",
-               rss_small / 1e3, "~1.0x (bounded)")
+    report.row("cli", f"peak RSS: {n_big:.0e} rows (vs {n_small:.0e})", rss_big, f"RSS at {n_small:.0e} rows",
+               rss_small, "~1.0x (bounded)", unit="MB")
