@@ -256,6 +256,25 @@ impl Model {
     ) -> f64 {
         let n = self.n;
         let fz = self.contact_force(z[n - 1], v[n - 1], inp);
+        self.net_forces(z, v, fz, a);
+        for j in 0..n {
+            a[j] *= self.inv_m[j];
+        }
+        fz
+    }
+
+    /// Net deviation force on every mass (`M a`, N) for the contact force
+    /// `fz`: the link below minus the link above, each measured from its static
+    /// preload (the bottom link's deviation is `fz - f0`).
+    #[inline]
+    pub(crate) fn net_forces(
+        &self,
+        z: &[f64; MAX_MASSES],
+        v: &[f64; MAX_MASSES],
+        fz: f64,
+        out: &mut [f64; MAX_MASSES],
+    ) {
+        let n = self.n;
         // deviation force in the link above mass j
         let mut above = if self.fixed {
             self.k[0] * z[0] + self.c[0] * v[0]
@@ -268,10 +287,9 @@ impl Model {
             } else {
                 fz - self.f0
             };
-            a[j] = (below - above) * self.inv_m[j];
+            out[j] = below - above;
             above = below;
         }
-        fz
     }
 
     /// Total force in the top link, N (see [`Model::static_top_force`]).

@@ -370,20 +370,7 @@ impl Stepper {
         } else {
             0.0
         };
-        let mut above = if m.fixed {
-            m.k[0] * z[0] + m.c[0] * v[0]
-        } else {
-            0.0
-        };
-        for j in 0..n {
-            let below = if j + 1 < n {
-                m.k[j + 1] * (z[j + 1] - z[j]) + m.c[j + 1] * (v[j + 1] - v[j])
-            } else {
-                fz - m.f0
-            };
-            out[j] = below - above;
-            above = below;
-        }
+        m.net_forces(z, v, fz, out);
     }
 
     fn implicit_step(&self, state: &mut State, in0: &Input, in1: &Input) {
