@@ -167,6 +167,25 @@ impl Default for TyreParams {
     }
 }
 
+/// The TNO 205/60 R15 belt on its sidewall (see [`tno`]).
+fn tno_belt() -> MassParams {
+    MassParams {
+        name: "belt".into(),
+        mass: tno::BELT_MASS,
+        k: tno::sidewall_stiffness(),
+        c: tno::sidewall_damping(),
+    }
+}
+
+/// The TNO 205/60 R15 residual (belt-road) spring and damper (see [`tno`]).
+fn tno_contact() -> ContactParams {
+    ContactParams {
+        k: tno::residual_stiffness(),
+        k_cr: None,
+        c: tno::VERTICAL_DAMPING,
+    }
+}
+
 impl TyreParams {
     /// Preset `tno-205-60-r15` (the default): the rim held at a fixed axle
     /// height (a test rig), the belt on the sidewall, the residual spring to the
@@ -188,17 +207,8 @@ impl TyreParams {
                 kind: TopKind::Fixed,
                 static_load: Some(tno::FNOMIN),
             },
-            masses: vec![MassParams {
-                name: "belt".into(),
-                mass: tno::BELT_MASS,
-                k: tno::sidewall_stiffness(),
-                c: tno::sidewall_damping(),
-            }],
-            contact: ContactParams {
-                k: tno::residual_stiffness(),
-                k_cr: None,
-                c: tno::VERTICAL_DAMPING,
-            },
+            masses: vec![tno_belt()],
+            contact: tno_contact(),
         }
     }
 
@@ -232,18 +242,9 @@ impl TyreParams {
                     k: 22_000.0,
                     c: 1_500.0,
                 },
-                MassParams {
-                    name: "belt".into(),
-                    mass: tno::BELT_MASS,
-                    k: tno::sidewall_stiffness(),
-                    c: tno::sidewall_damping(),
-                },
+                tno_belt(),
             ],
-            contact: ContactParams {
-                k: tno::residual_stiffness(),
-                k_cr: None,
-                c: tno::VERTICAL_DAMPING,
-            },
+            contact: tno_contact(),
         }
     }
 
