@@ -8,7 +8,7 @@ use envsim::envelope::{Envelope, Error as EnvError, FNOMIN, Model};
 
 use crate::UsageError;
 use crate::envopts::{CamSource, EnvelopeOptions, Kind};
-use crate::io::{CsvOut, ProfileOptions, ProfileReader};
+use crate::io::{CsvOut, ProfileReader, RoadInput};
 
 const EXAMPLES: &str = "\
 Examples:
@@ -56,9 +56,9 @@ pub enum ContactLength {
 #[derive(Debug, clap::Args)]
 #[command(after_long_help = EXAMPLES)]
 pub struct FilterArgs {
-    /// Input CSV (`-` is standard input).
-    #[arg(default_value = "-")]
-    pub input: String,
+    /// The road profile to read.
+    #[command(flatten)]
+    pub road: RoadInput,
     /// Envelope model.
     #[arg(long, value_enum, default_value_t = ModelArg::Dec)]
     pub model: ModelArg,
@@ -86,18 +86,6 @@ pub struct FilterArgs {
     /// DEC distance between the two cams l_s, m, overriding [tno at 4000 N: 0.1097].
     #[arg(long)]
     pub l_s: Option<f64>,
-    /// Name of the x column [default: x].
-    #[arg(long)]
-    pub x_col: Option<String>,
-    /// Name of the z column [default: z].
-    #[arg(long)]
-    pub z_col: Option<String>,
-    /// Spacing, m, for input without an x column.
-    #[arg(long)]
-    pub dx: Option<f64>,
-    /// Resample onto a uniform grid of this spacing, m (linear interpolation).
-    #[arg(long, value_name = "DX")]
-    pub resample: Option<f64>,
     /// Output CSV (default: standard output). Written to a temporary file and
     /// renamed when complete, so a failed run leaves no partial result.
     #[arg(long, short = 'o')]
@@ -149,13 +137,7 @@ fn flag_of(name: &str) -> &str {
 /// Runs `envsim filter`.
 pub fn run(args: FilterArgs) -> Result<()> {
     let model = model_from_args(&args)?;
-    let opts = ProfileOptions::road(
-        args.x_col.clone(),
-        args.z_col.clone(),
-        args.dx,
-        args.resample,
-    );
-    let mut reader = ProfileReader::open(&args.input, &opts)?;
+    let mut reader = ProfileReader::open(&args.road.input, &args.road.road_options())?;
     let name = reader.name().to_string();
     let env = match Envelope::new(model, reader.dx()) {
         Ok(e) => e,

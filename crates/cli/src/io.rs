@@ -308,6 +308,39 @@ impl ProfileOptions {
     }
 }
 
+/// The road-profile input options shared by `filter`, `simulate` and
+/// `classify` (flattened into their arguments).
+#[derive(Debug, Clone, clap::Args)]
+pub struct RoadInput {
+    /// Input CSV (`-` or nothing: standard input).
+    #[arg(default_value = "-")]
+    pub input: String,
+    /// Name of the x column [default: x].
+    #[arg(long, value_name = "NAME")]
+    pub x_col: Option<String>,
+    /// Name of the height column of a raw road [default: z].
+    #[arg(long, value_name = "NAME")]
+    pub z_col: Option<String>,
+    /// Spacing, m, for input without an x column.
+    #[arg(long, value_name = "DX")]
+    pub dx: Option<f64>,
+    /// Resample onto a uniform grid of this spacing, m (linear interpolation).
+    #[arg(long, value_name = "DX")]
+    pub resample: Option<f64>,
+}
+
+impl RoadInput {
+    /// The options of a road profile (`x` and the height column).
+    pub fn road_options(&self) -> ProfileOptions {
+        ProfileOptions::road(
+            self.x_col.clone(),
+            self.z_col.clone(),
+            self.dx,
+            self.resample,
+        )
+    }
+}
+
 /// The maximum number of value columns of a [`Row`].
 pub const MAX_VALUES: usize = 4;
 

@@ -12,7 +12,7 @@ use envsim::ringmodel::{
 
 use crate::UsageError;
 use crate::envopts::{CamSource, EnvelopeOptions, Kind};
-use crate::io::{CsvOut, ProfileOptions, ProfileReader};
+use crate::io::{CsvOut, ProfileOptions, ProfileReader, RoadInput};
 
 const SIMULATE_EXAMPLES: &str = "\
 Examples:
@@ -124,9 +124,9 @@ impl ParamSource {
 #[derive(Debug, clap::Args)]
 #[command(after_long_help = SIMULATE_EXAMPLES)]
 pub struct SimulateArgs {
-    /// Input CSV (`-` or nothing: standard input).
-    #[arg(default_value = "-")]
-    pub input: String,
+    /// The road profile to read.
+    #[command(flatten)]
+    pub road: RoadInput,
     /// Envelope model for a raw road (ignored for an effective road).
     #[arg(long, value_enum)]
     pub model: Option<EnvelopeChoice>,
@@ -166,18 +166,6 @@ pub struct SimulateArgs {
     /// Ignore the road slope beta in the model (its column is still written).
     #[arg(long)]
     pub no_slope: bool,
-    /// Name of the x column.
-    #[arg(long, value_name = "NAME")]
-    pub x_col: Option<String>,
-    /// Name of the z column of a raw road.
-    #[arg(long, value_name = "NAME")]
-    pub z_col: Option<String>,
-    /// Sample spacing for input without an x column, m.
-    #[arg(long, value_name = "DX")]
-    pub dx: Option<f64>,
-    /// Resample the input linearly onto this spacing first, m.
-    #[arg(long, value_name = "DX")]
-    pub resample: Option<f64>,
     /// Output CSV (default standard output).
     #[arg(short, long, value_name = "OUT")]
     pub output: Option<String>,
@@ -226,15 +214,15 @@ pub fn run_simulate(args: SimulateArgs) -> Result<()> {
     }
     let params = args.source.resolve()?;
     let model = Model::new(&params)?;
-    let z_name = args.z_col.clone().unwrap_or_else(|| "z".to_string());
+    let z_name = args.road.z_col.clone().unwrap_or_else(|| "z".to_string());
     let popts = ProfileOptions {
-        x_col: args.x_col.clone(),
+        x_col: args.road.x_col.clone(),
         value_cols: vec![z_name.clone(), "w".into(), "beta".into()],
         optional_cols: 3,
-        dx: args.dx,
-        resample: args.resample,
+        dx: args.road.dx,
+        resample: args.road.resample,
     };
-    let mut reader = ProfileReader::open(&args.input, &popts)?;
+    let mut reader = ProfileReader::open(&args.road.input, &popts)?;
     let name = reader.name().to_string();
     let effective = reader.header().is_some() && reader.present(1);
     if !effective && !reader.present(0) {

@@ -9,7 +9,7 @@ use envsim::road::{ClassifyConfig, IsoClass, classify_with};
 use envsim::spectral::{Detrend, Scaling, Welch, WelchConfig, Window, third_octave_bands};
 
 use crate::UsageError;
-use crate::io::{ColumnReader, CsvOut, ProfileOptions, ProfileReader};
+use crate::io::{ColumnReader, CsvOut, ProfileOptions, ProfileReader, RoadInput};
 
 const PSD_EXAMPLES: &str = "\
 Examples:
@@ -216,21 +216,9 @@ waviness. The whole profile is held in memory (8 bytes per sample).";
 #[derive(Debug, clap::Args)]
 #[command(after_long_help = CLASSIFY_EXAMPLES)]
 pub struct ClassifyArgs {
-    /// Input CSV road profile (`-` or nothing: standard input).
-    #[arg(default_value = "-")]
-    pub input: String,
-    /// Name of the x column.
-    #[arg(long)]
-    pub x_col: Option<String>,
-    /// Name of the height column.
-    #[arg(long)]
-    pub z_col: Option<String>,
-    /// Spacing for input without an x column, m.
-    #[arg(long)]
-    pub dx: Option<f64>,
-    /// Resample a non-uniform profile onto this spacing first, m.
-    #[arg(long)]
-    pub resample: Option<f64>,
+    /// The road profile to read.
+    #[command(flatten)]
+    pub road: RoadInput,
     /// Welch segment length in samples (default: automatic).
     #[arg(long)]
     pub nperseg: Option<usize>,
@@ -241,8 +229,7 @@ pub struct ClassifyArgs {
 
 /// Runs `envsim classify`.
 pub fn run_classify(args: ClassifyArgs) -> Result<()> {
-    let opts = ProfileOptions::road(args.x_col, args.z_col, args.dx, args.resample);
-    let mut reader = ProfileReader::open(&args.input, &opts)?;
+    let mut reader = ProfileReader::open(&args.road.input, &args.road.road_options())?;
     let mut z = Vec::new();
     while let Some(row) = reader.next_row()? {
         z.push(row.v[0]);
