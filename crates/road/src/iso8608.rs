@@ -214,7 +214,7 @@ impl Iso8608Params {
         }
     }
 
-    fn validate(&self) -> Result<(usize, usize, usize), Error> {
+    pub(crate) fn validate(&self) -> Result<(usize, usize, usize), Error> {
         let pos = |name, v: f64, what| {
             if v.is_finite() && v > 0.0 {
                 Ok(())
@@ -275,7 +275,7 @@ impl Iso8608Params {
 }
 
 /// Draws the phase of harmonic `k`: uniform in `[0, 2π)` from 53 random bits.
-fn phase(rng: &mut ChaCha20Rng) -> f64 {
+pub(crate) fn phase(rng: &mut ChaCha20Rng) -> f64 {
     let u = (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
     2.0 * std::f64::consts::PI * u
 }

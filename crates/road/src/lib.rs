@@ -34,6 +34,7 @@ pub mod iso8608;
 pub mod obstacle;
 pub mod resample;
 mod summary;
+pub mod tracks;
 
 pub use classify::{Classification, ClassifyConfig, classify, classify_with};
 pub use iri::{Iri, IriReport, IriStream};
