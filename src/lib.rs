@@ -16,6 +16,7 @@ pub use envsim_ringmodel as ringmodel;
 pub use envsim_road as road;
 pub use envsim_spectral as spectral;
 pub use envsim_vehicle as vehicle;
+pub mod car;
 pub mod iri;
 pub mod output;
 pub mod pipeline;

@@ -119,7 +119,7 @@ pub fn generate_tracks(p: &Iso8608Params, track_width: f64) -> Result<(Profile, 
         });
     }
     let (n, k_lo, k_hi) = p.validate()?;
-    if !(p.waviness > 0.0) {
+    if p.waviness <= 0.0 {
         return Err(Error::InvalidParameter {
             name: "waviness",
             value: p.waviness,
