@@ -68,6 +68,9 @@ __all__ = [
     "tandem_cam",
     "third_octave_bands",
     "tyre_params",
+    "vehicle_modes",
+    "vehicle_params",
+    "vehicle_simulate",
     "weight",
     "weighting_response",
     "weighting_sos",
@@ -501,3 +504,44 @@ def comfort(x: npt.ArrayLike, fs: float, weighting: str = "Wk", tau: float = 1.0
     """ISO 2631-1 metrics of ``x`` (m/s²): the keys of ``envsim comfort --json``."""
 
 # --- comfort: end ---
+
+# --- vehicle: begin ---
+def vehicle_simulate(
+    road: str
+    | _os.PathLike[str]
+    | tuple[npt.ArrayLike, npt.ArrayLike, npt.ArrayLike]
+    | list[npt.ArrayLike],
+    *,
+    preset: str | None = None,
+    params: str | _os.PathLike[str] | dict[str, _Any] | None = None,
+    speed: float,
+    model: str = "dec",
+    v: float = 0.0,
+    tir: str | _os.PathLike[str] | None = None,
+    integrator: str = "rk4",
+    dt: float | None = None,
+    slope: str = "central",
+    track_width: float | None = None,
+    seat: bool = False,
+) -> dict[str, npt.NDArray[np.float64]]:
+    """The full car on ``road`` at ``speed`` (m/s): an OpenCRG path (wheels at
+    ``v ± T/2``, each path through ``model`` "scp"/"rwf"/"dec" or "dec3d") or
+    ``(x, z_left, z_right)`` arrays; the car from ``preset`` or ``params``
+    (TOML path or dict); keys t, x, z_body, theta, phi, a_body, a_seat, fz_*,
+    travel_*, deflection_*, w_* (fl, fr, rl, rr)."""
+
+def vehicle_modes(
+    *,
+    preset: str | None = None,
+    params: str | _os.PathLike[str] | dict[str, _Any] | None = None,
+    tir: str | _os.PathLike[str] | None = None,
+    track_width: float | None = None,
+    seat: bool = False,
+) -> dict[str, _Any]:
+    """Modes of the linearised full car: ``label`` (list of str), ``freq_hz`` and
+    ``damping_ratio`` (arrays), lowest first."""
+
+def vehicle_params(preset: str = "sedan") -> dict[str, _Any]:
+    """A car preset as a dict with the TOML's structure (``vehicle params``)."""
+
+# --- vehicle: end ---

@@ -50,7 +50,7 @@ use crate::setup::{RoadKind, SimulationSpec, TyreSource};
 pub mod road;
 mod run;
 
-pub use run::{CarRun, WHEELS};
+pub use run::{CarRow, CarRun, WHEELS};
 
 /// Errors of the car's set-up and run.
 #[derive(Debug, thiserror::Error)]
@@ -64,6 +64,14 @@ pub enum Error {
         field: &'static str,
         /// Why.
         reason: String,
+    },
+    /// A vehicle parameter file that could not be read as one.
+    #[error("{}: {source}", path.display())]
+    ParamsFile {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong (names the key or line).
+        source: envsim_vehicle::Error,
     },
     /// From the simulation set-up (tyre file, envelope).
     #[error(transparent)]
@@ -219,9 +227,9 @@ impl VehicleSpec {
                         message: e.to_string(),
                     })
                 })?;
-                let p = VehicleParams::from_toml_str(&text).map_err(|e| Error::Field {
-                    field: "params",
-                    reason: format!("{}: {e}", path.display()),
+                let p = VehicleParams::from_toml_str(&text).map_err(|e| Error::ParamsFile {
+                    path: path.clone(),
+                    source: e,
                 })?;
                 (p, path.parent().map(|d| d.to_path_buf()))
             }
@@ -323,8 +331,17 @@ impl VehicleSpec {
     }
 
     /// The vehicle (tyre read and mapped) and the notes of reading the tyre.
+    /// The road and run fields (`sim.envelope`, `speed`, ...) are not used.
     pub fn vehicle(&self) -> Result<(Vehicle, Vec<String>), Error> {
-        Ok(self.vehicle_and_envelope()?.0)
+        let tyre_only = VehicleSpec {
+            sim: SimulationSpec {
+                tyre: self.sim.tyre.clone(),
+                speed: 1.0,
+                ..SimulationSpec::default()
+            },
+            ..self.clone()
+        };
+        Ok(tyre_only.vehicle_and_envelope()?.0)
     }
 
     fn vehicle_and_envelope(&self) -> Result<((Vehicle, Vec<String>), EnvelopeSpec), Error> {

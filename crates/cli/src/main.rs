@@ -18,6 +18,7 @@ mod road;
 mod simulate;
 mod spectral;
 mod study;
+mod vehicle;
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -95,6 +96,8 @@ enum Command {
     Comfort(comfort::ComfortArgs),
     /// Frequency-weighted acceleration (ISO 8041-1 Wk, Wd, Wf, ...), streamed.
     Weight(comfort::WeightArgs),
+    /// The full car (half/full car ride model) on a road: simulate, modes, params.
+    Vehicle(vehicle::VehicleArgs),
     /// Print a shell completion script.
     #[command(after_long_help = COMPLETIONS_EXAMPLES)]
     Completions {
@@ -149,6 +152,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Damage(a) => fatigue::run_damage(a),
         Command::Comfort(a) => comfort::run_comfort(a),
         Command::Weight(a) => comfort::run_weight(a),
+        Command::Vehicle(a) => vehicle::run(a),
         Command::Completions { shell } => {
             // Generated into memory: clap_complete panics on a write error.
             let mut cmd = Cli::command();
@@ -162,7 +166,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
 }
 
 /// How one error of the chain is reported.
-enum Verdict {
+pub(crate) enum Verdict {
     /// A usage error (exit 2) in the CLI's words: this message alone.
     Usage(String),
     /// A data or runtime error (exit 1): the chain's message, with a hint.
@@ -200,6 +204,16 @@ fn verdict(e: &(dyn std::error::Error + 'static)) -> Option<Verdict> {
             setup::Error::Ring(e) => ring_verdict(e),
             _ => Verdict::Data(None),
         });
+    }
+    if let Some(e) = e.downcast_ref::<envsim::car::Error>() {
+        return Some(vehicle::verdict(e).unwrap_or_else(|| match e {
+            envsim::car::Error::Setup(e) => verdict(e).unwrap_or(Verdict::Data(None)),
+            envsim::car::Error::Envelope(e) => envelope_verdict(e),
+            _ => Verdict::Data(None),
+        }));
+    }
+    if let Some(e) = e.downcast_ref::<envsim::vehicle::Error>() {
+        return Some(vehicle::verdict_vehicle(e));
     }
     if let Some(e) = e.downcast_ref::<pipeline::Error>() {
         return Some(match e {

@@ -34,7 +34,9 @@ Examples:
   envsim road iso8608 --class D --length 200 --dx 0.005 --seed 1 \\
     -o out-road-d.csv
   envsim road iso8608 --gd-n0 300e-6 --waviness 2.5 --length 1000 --dx 0.05 \\
-    --seed 7 --n-min 0.05 --n-max 5";
+    --seed 7 --n-min 0.05 --n-max 5
+  envsim road iso8608 --class D --tracks 2 --track-width 1.5 --length 200 \\
+    --dx 0.01 --seed 1 -o out-road-d2.csv";
 
 const STEP_EXAMPLES: &str = "\
 Examples:
@@ -128,6 +130,14 @@ pub enum RoadKind {
         /// Highest spatial frequency, cycles/m (capped below Nyquist).
         #[arg(long, default_value_t = iso8608::N_MAX_DEFAULT)]
         n_max: f64,
+        /// 2: two parallel tracks x,z_left,z_right, --track-width apart, with
+        /// the left/right coherence of an isotropic road (see docs/vehicle.md);
+        /// the left track is the one-track road of the same seed.
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=2))]
+        tracks: u8,
+        /// Distance between the two tracks, m (with --tracks 2).
+        #[arg(long, value_name = "T", allow_negative_numbers = true)]
+        track_width: Option<f64>,
         /// Output CSV (default: standard output).
         #[arg(long, short = 'o')]
         output: Option<String>,
@@ -230,8 +240,22 @@ pub fn run_road(args: RoadArgs) -> Result<()> {
             seed,
             n_min,
             n_max,
+            tracks,
+            track_width,
             output,
         } => {
+            let width = match (tracks, track_width) {
+                (1, None) => None,
+                (1, Some(_)) => {
+                    return Err(UsageError(
+                        "road iso8608: --track-width applies to --tracks 2".into(),
+                    )
+                    .into());
+                }
+                (_, w) => Some(w.ok_or_else(|| {
+                    UsageError("road iso8608: --tracks 2 needs --track-width T (m)".into())
+                })?),
+            };
             let roughness = match (class, gd_n0) {
                 (Some(c), _) => Roughness::Class(
                     c.parse::<IsoClass>()
@@ -251,7 +275,8 @@ pub fn run_road(args: RoadArgs) -> Result<()> {
                 n_min,
                 n_max,
             };
-            let needed = iso8608::bytes_needed(&p).map_err(|e| usage_err("iso8608", e))?;
+            let needed =
+                iso8608::bytes_needed(&p).map_err(|e| usage_err("iso8608", e))? * u64::from(tracks);
             if let Some(available) = crate::meminfo::available_bytes()
                 && needed > available
             {
@@ -264,6 +289,15 @@ pub fn run_road(args: RoadArgs) -> Result<()> {
                     crate::meminfo::megabytes(available)
                 ))
                 .into());
+            }
+            if let Some(w) = width {
+                let (l, r) = envsim::road::tracks::generate_tracks(&p, w)
+                    .map_err(|e| usage_err("iso8608", e))?;
+                let mut out = CsvOut::create(output.as_deref(), &[], &["x", "z_left", "z_right"])?;
+                for (i, (zl, zr)) in l.z.iter().zip(&r.z).enumerate() {
+                    out.row(&[l.x(i), *zl, *zr])?;
+                }
+                return out.finish();
             }
             let profile = iso8608::generate(&p).map_err(|e| usage_err("iso8608", e))?;
             write(&profile, output.as_deref())

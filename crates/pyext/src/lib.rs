@@ -18,6 +18,7 @@ mod road;
 mod scale;
 mod spectral;
 mod study;
+mod vehicle;
 mod width3d;
 
 use pyo3::prelude::*;
@@ -43,5 +44,6 @@ fn _envsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     width3d::register(m)?;
     fatigue::register(m)?;
     comfort::register(m)?;
+    vehicle::register(m)?;
     Ok(())
 }
