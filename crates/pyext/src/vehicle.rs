@@ -176,14 +176,16 @@ fn vehicle_simulate<'py>(
         seat,
     )?;
     let road = road_arg(road)?;
-    let out = crate::array::compute(py, usize::MAX, move || -> Result<_, Error> {
+    let out = crate::array::compute(py, usize::MAX, move || -> Result<_, Box<Error>> {
         let car = spec.resolve()?;
-        match road {
-            Road::Crg(path) => car.run_crg(&envsim::formats::read_crg(&path)?),
-            Road::Tracks(x, l, r) => car.run_xz(&x, &l, &r),
-        }
+        Ok(match road {
+            Road::Crg(path) => {
+                car.run_crg(&envsim::formats::read_crg(&path).map_err(Error::from)?)?
+            }
+            Road::Tracks(x, l, r) => car.run_xz(&x, &l, &r)?,
+        })
     })?
-    .map_err(CarError)?;
+    .map_err(|e| CarError(*e))?;
     let d = PyDict::new(py);
     for (name, col) in out.names.into_iter().zip(out.columns) {
         crate::array::finite(&name, &col)?;

@@ -79,6 +79,7 @@ pub struct Files {
     h: String,
     ragged: String,
     acc: String,
+    car: String,
 }
 
 pub fn files(dir: &Path) -> Files {
@@ -169,7 +170,10 @@ pub fn files(dir: &Path) -> Files {
             format!("{t},{a},{b},{}\n", t / 2.0)
         }))
         .collect();
+    let mut car = envsim::vehicle::VehicleParams::sedan();
+    car.body.mass = 1500.0;
     Files {
+        car: put("car.toml", &car.to_toml_string()),
         acc: put("acc.csv", &acc),
         sim: put("sim.csv", &sim),
         fz: put("fz.csv", &fz),
@@ -474,6 +478,8 @@ pub fn table(cmd: &str, f: &Files) -> Option<Table> {
                 ("seed", row(Some("2"))),
                 ("n-min", row(Some("1.0"))),
                 ("n-max", row(Some("5"))),
+                ("tracks", row(Some("2")).with(&["--track-width", "1.5"])),
+                ("track-width", row(Some("1.5")).with(&["--tracks", "2"])),
                 ("output", row(Some("out.csv"))),
             ]);
             vec![(
@@ -502,6 +508,37 @@ pub fn table(cmd: &str, f: &Files) -> Option<Table> {
                 _ => ["--height", "0.01"],
             };
             vec![("", s(&first))]
+        }
+        "vehicle simulate" => {
+            rows.extend([
+                ("preset", row(Some("suv"))),
+                ("params", row(Some(&f.car))),
+                ("tir", row(Some(&f.tir))),
+                ("track-width", row(Some("1.2")).input(&f.crg)),
+                ("seat", row(None)),
+                ("speed", row(Some("15"))),
+                ("v", row(Some("0.2")).input(&f.crg)),
+                ("integrator", row(Some("implicit"))),
+                ("dt", row(Some("1e-4"))),
+                ("slope", row(Some("none"))),
+                ("output", row(Some("out.csv"))),
+            ]);
+            models(&["--preset", "sedan", "--speed", "20"])
+        }
+        "vehicle modes" => {
+            rows.extend([
+                ("preset", row(Some("suv"))),
+                ("params", row(Some(&f.car))),
+                ("tir", row(Some(&f.tir))),
+                ("track-width", row(Some("1.2"))),
+                ("seat", row(None)),
+                ("json", row(None)),
+            ]);
+            vec![("", s(&["--preset", "sedan"]))]
+        }
+        "vehicle params" => {
+            rows.push(("preset", row(Some("suv"))));
+            vec![("", vec![])]
         }
         "completions" => vec![("", s(&["bash"]))],
         _ => return None,
