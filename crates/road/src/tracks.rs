@@ -6,8 +6,8 @@
 //! single-track PSD is `Gd(n) ∝ n^-w`, the 2-D PSD is `∝ |κ|^-(w+1)` and
 //! integrating it across the lateral wavenumber gives the cross-spectral
 //! density of two tracks a distance `B` apart as `ρ(n) Gd(n)` with the real
-//! coherence function (Dodds & Robson 1973, J. Sound Vib. 31(2) 175–183;
-//! Sussman 1974; Kropáč & Múčka 2007, Int. J. Vehicle Design 43)
+//! coherence function (Dodds & Robson 1973, "The description of road surface
+//! roughness", J. Sound Vib. 31(2) 175–183; see docs/vehicle.md)
 //!
 //! ```text
 //! ρ(n) = 2^(1-ν) / Γ(ν) · x^ν K_ν(x),   x = 2π n B,   ν = w/2
