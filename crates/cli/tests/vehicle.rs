@@ -25,12 +25,16 @@ fn run(args: &[&str], stdin: Option<&[u8]>) -> (i32, String, String) {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    if let Some(s) = stdin {
-        c.stdin.take().unwrap().write_all(s).unwrap();
-    } else {
-        drop(c.stdin.take());
-    }
+    // Fed from a thread: the child's output is read while it reads its input.
+    let mut pipe = c.stdin.take().unwrap();
+    let input = stdin.map(|s| s.to_vec());
+    let feeder = std::thread::spawn(move || {
+        if let Some(s) = input {
+            let _ = pipe.write_all(&s);
+        }
+    });
     let o = c.wait_with_output().unwrap();
+    feeder.join().unwrap();
     (
         o.status.code().unwrap_or(-1),
         String::from_utf8(o.stdout).unwrap(),
@@ -202,9 +206,10 @@ fn bad_roads_name_the_file_and_line() {
     }
     let path = tmp("nan.csv");
     std::fs::write(&path, &csv).unwrap();
-    let (code, out, err) = run(
+    let out_path = tmp("out-nan.csv");
+    let (code, _, err) = run(
         &[
-            "vehicle", "simulate", &path, "--preset", "sedan", "--speed", "20",
+            "vehicle", "simulate", &path, "--preset", "sedan", "--speed", "20", "-o", &out_path,
         ],
         None,
     );
@@ -213,7 +218,8 @@ fn bad_roads_name_the_file_and_line() {
         err.contains("nan.csv:402") && err.contains("z_right"),
         "{err}"
     );
-    assert!(out.is_empty(), "{out}");
+    // the atomic writer leaves no partial output behind
+    assert!(!std::path::Path::new(&out_path).exists());
     // --v on two tracks, dec3d on a CSV, a seat twice: usage (2) naming the flag
     for (args, flag) in [
         (vec!["--v", "0.2"], "--v"),
