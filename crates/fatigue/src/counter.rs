@@ -1,6 +1,8 @@
 //! The streaming counter: turning points, then rainflow, `O(residue)` memory.
 
 use crate::astm::AstmStack;
+use crate::kernel::{self, BLOCK, Moving, Scratch};
+use crate::turning::Gate;
 use crate::{Cycle, Error, Method, Options, Point, Residue, ResidueMethod, TurningPoints};
 
 /// Rainflow counting of a stream of samples: [`TurningPoints`] into the
@@ -23,6 +25,7 @@ pub struct Counter {
     tp: TurningPoints,
     stack: Stack,
     residue: ResidueMethod,
+    scratch: Scratch,
 }
 
 #[derive(Debug, Clone)]
@@ -41,6 +44,7 @@ impl Counter {
                 Method::Astm => Stack::Astm(AstmStack::default()),
             },
             residue: opts.residue,
+            scratch: Scratch::default(),
         })
     }
 
@@ -59,6 +63,67 @@ impl Counter {
         } = self;
         let keep_half = *residue != ResidueMethod::None;
         tp.push(x, &mut |p| push_point(stack, p, keep_half, out))
+    }
+
+    /// Reads the samples `xs`, as many [`push`](Counter::push)es give the
+    /// same cycles, in the same order, and the same state after, bit for bit
+    /// (an error names the first bad sample; the samples before it are
+    /// counted). The fast path: blocks of samples are classed and scanned for
+    /// turning points without a data-dependent branch, then pushed on the
+    /// four-point stack (the ASTM method reads sample by sample).
+    pub fn push_slice(&mut self, xs: &[f64], out: &mut impl FnMut(Cycle)) -> Result<(), Error> {
+        let mut rest = xs;
+        if matches!(self.stack, Stack::Astm(_)) {
+            for &v in rest {
+                self.push(v, out)?;
+            }
+            return Ok(());
+        }
+        // Until the gate has seen its first move, sample by sample.
+        while let Some((&v, tail)) = rest.split_first() {
+            if matches!(self.tp.gate(), Gate::Moving(..)) {
+                break;
+            }
+            self.push(v, out)?;
+            rest = tail;
+        }
+        let h = self.tp.hysteresis();
+        for block in rest.chunks(BLOCK) {
+            let Gate::Moving(rising, cand) = self.tp.gate() else {
+                unreachable!("the gate moves from its first move on")
+            };
+            let mut g = Moving { rising, cand };
+            let first = self.tp.samples();
+            let Scratch { values, tp } = &mut self.scratch;
+            let (good, v): (usize, &[f64]) = match self.tp.classes() {
+                None => {
+                    let n = kernel::finite_prefix(block);
+                    (n, &block[..n])
+                }
+                Some(c) => {
+                    let n = kernel::classed_prefix(block, c, values);
+                    (n, &values[..n])
+                }
+            };
+            let k = if h == 0.0 {
+                kernel::scan_h0(v, first, &mut g, tp)
+            } else {
+                kernel::scan_h(v, first, h, &mut g, tp)
+            };
+            self.tp.set_gate(Gate::Moving(g.rising, g.cand));
+            self.tp.advance(good as u64);
+            let Stack::Four(r) = &mut self.stack else {
+                unreachable!("the ASTM method reads sample by sample")
+            };
+            for &p in &tp[..k] {
+                r.push_reversal(p, out);
+            }
+            if good < block.len() {
+                // The error of the first bad sample, as `push` names it.
+                return self.push(block[good], out);
+            }
+        }
+        Ok(())
     }
 
     /// Ends the signal: the last turning point, then the residue's cycles
@@ -164,9 +229,7 @@ pub struct CounterState {
 pub fn rainflow(x: &[f64], opts: &Options) -> Result<Vec<Cycle>, Error> {
     let mut c = Counter::new(opts)?;
     let mut out = Vec::with_capacity(x.len() / 4 + 8);
-    for &v in x {
-        c.push(v, &mut |cy| out.push(cy))?;
-    }
+    c.push_slice(x, &mut |cy| out.push(cy))?;
     c.finish(&mut |cy| out.push(cy));
     Ok(out)
 }

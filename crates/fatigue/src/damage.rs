@@ -95,16 +95,110 @@ impl SnCurve {
     pub fn cycles_to_failure(&self, sa: f64) -> f64 {
         1.0 / self.damage_per_cycle(sa)
     }
+
+    /// The curve with its exponents resolved once, for a long sum.
+    pub(crate) fn resolved(&self) -> Resolved {
+        Resolved {
+            sd: self.sd,
+            nd: self.nd,
+            above: Exp::of(self.k),
+            below: match self.knee {
+                Knee::Elementary => Some(Exp::of(self.k)),
+                Knee::Original => None,
+                Knee::Haibach => Some(Exp::of(2.0 * self.k - 1.0)),
+            },
+        }
+    }
 }
 
-/// `q^e`, with `powi` for whole exponents (`k = 5`: exact and fast).
+/// An [`SnCurve`] whose exponents are chosen once: the same damage per
+/// cycle as [`SnCurve::damage_per_cycle`], bit for bit, without deciding
+/// the knee and the kind of power again at every cycle.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Resolved {
+    sd: f64,
+    nd: f64,
+    above: Exp,
+    /// Below the knee; `None`: no damage (original).
+    below: Option<Exp>,
+}
+
+impl Resolved {
+    /// As [`SnCurve::damage_per_cycle`].
+    #[inline]
+    pub(crate) fn damage_per_cycle(&self, sa: f64) -> f64 {
+        let q = sa / self.sd;
+        let e = if q >= 1.0 {
+            self.above
+        } else {
+            match self.below {
+                Some(e) => e,
+                None => return 0.0,
+            }
+        };
+        e.pow(q) / self.nd
+    }
+}
+
+/// `q^e`, by repeated squaring for whole exponents (`k = 5`: three
+/// multiplications), else `powf`.
 #[inline]
 fn pow(q: f64, e: f64) -> f64 {
-    if e == e.trunc() && e.abs() <= 64.0 {
-        q.powi(e as i32)
-    } else {
-        q.powf(e)
+    Exp::of(e).pow(q)
+}
+
+/// An exponent with the way to raise to it chosen once (see [`pow`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Exp {
+    /// A whole number of at most 64: repeated squaring.
+    Int(i32),
+    /// Otherwise: `powf`.
+    Real(f64),
+}
+
+impl Exp {
+    /// The choice for `e`.
+    #[inline]
+    pub(crate) fn of(e: f64) -> Exp {
+        // `e as i32` truncates (saturating), so the test is "e is a whole
+        // number of at most 64" without a call to `trunc`.
+        let n = e as i32;
+        if n as f64 == e && n.unsigned_abs() <= 64 {
+            Exp::Int(n)
+        } else {
+            Exp::Real(e)
+        }
     }
+
+    /// `q` to this power.
+    #[inline]
+    pub(crate) fn pow(self, q: f64) -> f64 {
+        match self {
+            Exp::Int(n) => powi(q, n),
+            Exp::Real(e) => q.powf(e),
+        }
+    }
+}
+
+/// `q^n` by squaring, the algorithm of `f64::powi` (compiler-rt's
+/// `__powidf2`: the same products in the same order, so the same bits), but
+/// inlined: the exponent's bits are the same for every cycle, so its
+/// branches are predicted.
+#[inline]
+pub(crate) fn powi(mut q: f64, n: i32) -> f64 {
+    let mut b = n.unsigned_abs();
+    let mut r = 1.0;
+    loop {
+        if b & 1 != 0 {
+            r *= q;
+        }
+        b >>= 1;
+        if b == 0 {
+            break;
+        }
+        q *= q;
+    }
+    if n < 0 { 1.0 / r } else { r }
 }
 
 /// A mean-stress correction to an equivalent fully reversed amplitude.
@@ -271,6 +365,17 @@ impl DelSum {
         self.sum += c.count * pow(c.range(), self.m);
     }
 
+    /// The slope `m`.
+    pub(crate) fn m(&self) -> f64 {
+        self.m
+    }
+
+    /// Adds `n·rangeᵐ` already raised (the same sum as [`DelSum::add`]).
+    #[inline]
+    pub(crate) fn add_raised(&mut self, count: f64, raised: f64) {
+        self.sum += count * raised;
+    }
+
     /// `S_eq = (Σ nᵢ rangeᵢ^m / N_ref)^(1/m)`, checked finite ([`finite`]).
     pub fn value(&self) -> Result<f64, Error> {
         finite("del", pow_root(self.sum / self.n_ref, self.m))
@@ -296,4 +401,26 @@ pub fn damage_equivalent_load(cycles: &[Cycle], m: f64, n_ref: f64) -> Result<f6
 
 fn pow_root(x: f64, m: f64) -> f64 {
     if x == 0.0 { 0.0 } else { x.powf(1.0 / m) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::powi;
+
+    /// The inlined squaring is `f64::powi` bit for bit (damage sums stay
+    /// those of earlier releases and of the per-sample path).
+    #[test]
+    fn powi_is_std_powi() {
+        let mut s: u64 = 0x2545_F491_4F6C_DD1D;
+        for _ in 0..20_000 {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            let q = f64::from_bits(s >> 2) % 1e3 * if s & 1 == 0 { 1.0 } else { -1e-3 };
+            for n in -64..=64 {
+                let want = std::hint::black_box(q).powi(std::hint::black_box(n));
+                assert_eq!(powi(q, n).to_bits(), want.to_bits(), "{q:?}^{n}");
+            }
+        }
+    }
 }

@@ -51,9 +51,11 @@
 mod astm;
 mod counter;
 mod damage;
+mod kernel;
 mod options;
 mod par;
 mod residue;
+mod signal;
 mod spectra;
 mod turning;
 
@@ -65,6 +67,7 @@ pub use damage::{
 pub use options::{Classes, Method, Options, ResidueMethod};
 pub use par::rainflow_par;
 pub use residue::Residue;
+pub use signal::{SignalDamage, signal_damage};
 pub use spectra::{Matrix, from_to, level_crossings, load_spectrum, range_mean, range_pair};
 pub use turning::{Point, TurningPoints, turning_points};
 

@@ -69,15 +69,24 @@ impl Residue {
         self.close(closed);
     }
 
+    /// Pushes a confirmed reversal (a point beyond the last in the other
+    /// direction, as the gate gives them): no test for a plateau or a
+    /// point that goes on, then the four-point rule.
+    #[inline]
+    pub(crate) fn push_reversal(&mut self, p: Point, closed: &mut impl FnMut(Cycle)) {
+        debug_assert!(self.points.last().is_none_or(|l| l.value != p.value));
+        self.points.push(p);
+        self.close(closed);
+    }
+
     #[inline]
     fn close(&mut self, closed: &mut impl FnMut(Cycle)) {
         let s = &mut self.points;
-        while s.len() >= 4 {
-            let n = s.len();
-            let (a, b, c, d) = (s[n - 4], s[n - 3], s[n - 2], s[n - 1]);
+        while let [.., a, b, c, d] = s[..] {
             let x = (c.value - b.value).abs();
             if x <= (b.value - a.value).abs() && x <= (d.value - c.value).abs() {
                 closed(Cycle::between(b, c, 1.0));
+                let n = s.len();
                 s[n - 3] = d;
                 s.truncate(n - 2);
             } else {

@@ -71,6 +71,22 @@ impl TurningPoints {
         self.state = g;
     }
 
+    /// The gate `H`.
+    pub(crate) fn hysteresis(&self) -> f64 {
+        self.hysteresis
+    }
+
+    /// The classes, if any.
+    pub(crate) fn classes(&self) -> Option<&Classes> {
+        self.classes.as_ref()
+    }
+
+    /// Moves the next sample's index on by `n` (samples read by the block
+    /// kernel, which keeps the gate itself).
+    pub(crate) fn advance(&mut self, n: u64) {
+        self.next += n;
+    }
+
     /// The value as counted (classed) of sample `x`, index `index`.
     #[inline]
     pub(crate) fn value(&self, x: f64, index: u64) -> Result<f64, Error> {
