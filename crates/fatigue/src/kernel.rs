@@ -38,9 +38,10 @@ pub(crate) struct Moving {
 /// The number of leading samples of `x` that are finite (the position of
 /// the first that is not, or `x.len()`).
 pub(crate) fn finite_prefix(x: &[f64]) -> usize {
-    // `a - a` is 0 for a finite `a`, NaN for NaN and ±inf: a branch-free test
-    // per sample, and the position is looked up only in a block that fails.
-    let ok = x.iter().fold(true, |ok, &a| ok & (a - a == 0.0));
+    // `a·0` is 0 for a finite `a`, NaN for NaN and ±inf: a branch-free test
+    // per sample; the position is looked up only in a
+    // block that fails.
+    let ok = x.iter().fold(true, |ok, &a| ok & (a * 0.0 == 0.0));
     if ok {
         x.len()
     } else {
@@ -94,8 +95,7 @@ pub(crate) fn scan_h0(v: &[f64], first: u64, g: &mut Moving, tp: &mut Vec<Point>
     let mut rising = g.rising;
     let (mut prev, mut ci) = (g.cand.value, g.cand.index);
     let mut k = 0;
-    let mut at = first;
-    for &p in v {
+    for (at, &p) in (first..).zip(v) {
         if p != prev {
             let up = p > prev;
             if let Some(slot) = tp.get_mut(k) {
@@ -109,7 +109,6 @@ pub(crate) fn scan_h0(v: &[f64], first: u64, g: &mut Moving, tp: &mut Vec<Point>
             ci = at;
             prev = p;
         }
-        at += 1;
     }
     g.rising = rising;
     g.cand = Point {
@@ -128,8 +127,7 @@ pub(crate) fn scan_h(v: &[f64], first: u64, h: f64, g: &mut Moving, tp: &mut Vec
     }
     let (mut rising, mut cv, mut ci) = (g.rising, g.cand.value, g.cand.index);
     let mut k = 0;
-    let mut at = first;
-    for &p in v {
+    for (at, &p) in (first..).zip(v) {
         // Rising: goes on if p > cv, reverses if cv - p > h; falling: the
         // mirror. `-(p - cv)` is `cv - p` exactly.
         let d = if rising { p - cv } else { -(p - cv) };
@@ -146,7 +144,6 @@ pub(crate) fn scan_h(v: &[f64], first: u64, h: f64, g: &mut Moving, tp: &mut Vec
         cv = if take { p } else { cv };
         ci = if take { at } else { ci };
         rising ^= back;
-        at += 1;
     }
     g.rising = rising;
     g.cand = Point {

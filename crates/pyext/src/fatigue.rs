@@ -4,7 +4,7 @@
 
 use envsim::fatigue::{
     Classes, Counter, CounterState, Cycle, DamageModel, DelSum, Error, Knee, MeanCorrection,
-    Method, Options, ResidueMethod, SnCurve, rainflow_par,
+    Method, Options, ResidueMethod, SnCurve, rainflow_par, signal_damage,
 };
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
@@ -163,37 +163,13 @@ fn damage<'py>(
         (None, None) => None,
         _ => return Err(bad_input("del_m and del_n go together")),
     };
-    // One streaming pass, no cycle list: the sums in the order the cycles
-    // close, as `envsim::fatigue::damage` sums `rainflow`'s list.
+    // One streaming pass, no cycle list (the library's block kernel).
     let xs = slice(x, "x")?;
-    let (d, del_value, total) = crate::array::compute(py, xs.len(), move || {
-        let mut c = Counter::new(&o)?;
-        let (mut d, mut total, mut del, mut err) = (0.0, 0.0, del, None);
-        let mut each = |cy: Cycle| {
-            if err.is_none()
-                && let Err(e) = model.add(&mut d, &cy)
-            {
-                err = Some(e);
-            }
-            if let Some(s) = &mut del {
-                s.add(&cy);
-            }
-            total += cy.count;
-        };
-        for &v in &xs {
-            c.push(v, &mut each)?;
-        }
-        c.finish(&mut each);
-        match err {
-            Some(e) => Err(e),
-            None => Ok((
-                envsim::fatigue::finite("damage", d)?,
-                del.map(|s| s.value()).transpose()?,
-                total,
-            )),
-        }
+    let r = crate::array::compute(py, xs.len(), move || {
+        signal_damage(&xs, &o, Some(&model), del)
     })?
     .map_err(e)?;
+    let (d, del_value, total) = (r.damage, r.del, r.cycles);
     let out = PyDict::new(py);
     out.set_item("damage", d)?;
     out.set_item("del", del_value)?;
@@ -230,17 +206,14 @@ fn damage_equivalent_load(
     method: &str,
 ) -> PyResult<f64> {
     let o = options(hysteresis, classes, residue, method)?;
-    let mut sum = DelSum::new(m, n_ref).map_err(|e| py_err(e, false))?;
+    let sum = DelSum::new(m, n_ref).map_err(|e| py_err(e, false))?;
     let xs = slice(x, "x")?;
-    crate::array::compute(py, xs.len(), move || {
-        let mut c = Counter::new(&o)?;
-        for &v in &xs {
-            c.push(v, &mut |cy| sum.add(&cy))?;
-        }
-        c.finish(&mut |cy| sum.add(&cy));
-        sum.value()
+    let r = crate::array::compute(py, xs.len(), move || {
+        signal_damage(&xs, &o, None, Some(sum))
     })?
-    .map_err(|e: Error| py_err(e, false))
+    .map_err(|e: Error| py_err(e, false))?;
+    // Always `Some`: a `DelSum` was given.
+    Ok(r.del.unwrap_or(0.0))
 }
 
 /// One chunk of a count carried from chunk to chunk (`envsim.dask.rainflow`):
@@ -272,9 +245,7 @@ fn _rainflow_chunk<'py>(
     let xs = slice(x, "x")?;
     let (cycles, next) = crate::array::compute(py, xs.len(), move || {
         let mut out = Vec::new();
-        for &v in &xs {
-            counter.push(v, &mut |c| out.push(c))?;
-        }
+        counter.push_slice(&xs, &mut |c| out.push(c))?;
         if last {
             counter.finish(&mut |c| out.push(c));
             Ok((out, None))
