@@ -53,6 +53,7 @@ __all__ = [
     "frf_h1",
     "iri",
     "iso8608_road",
+    "level_crossings",
     "mf_fx",
     "modes",
     "obstacle_road",
@@ -473,6 +474,14 @@ def damage_equivalent_load(
     method: str = "four-point",
 ) -> float:
     """The constant range doing the damage of ``x``'s cycles in ``n_ref`` cycles (slope ``m``)."""
+
+def level_crossings(
+    x: npt.ArrayLike,
+    *,
+    classes: tuple[int, float, float],
+    hysteresis: float = 0.0,
+) -> npt.NDArray[np.void]:
+    """Upward crossings of each interior class boundary: a structured array ``level, count``."""
 
 def _rainflow_chunk(
     x: npt.ArrayLike,

@@ -17,6 +17,31 @@ pub fn load_spectrum_figure(spectrum: &[(f64, f64)], column: &str) -> Result<Str
     )
 }
 
+/// Level crossings: the upward crossings of each level (log axis) against
+/// the level, as a step line through the levels crossed at least once.
+pub fn level_crossing_figure(crossings: &[(f64, f64)], column: &str) -> Result<String, Error> {
+    let title = format!("Level crossings of {column}");
+    let mut p = LinePlot::new(
+        &title,
+        "upward crossings [-]",
+        &format!("level of {column}"),
+    );
+    p.x_log = true;
+    let pts: Vec<(f64, f64)> = crossings
+        .iter()
+        .filter(|&&(_, n)| n > 0.0)
+        .map(|&(l, n)| (n, l))
+        .collect();
+    if pts.is_empty() {
+        return Err(Error::Plot {
+            title,
+            reason: "no crossings to draw".into(),
+        });
+    }
+    p.line(column, SCP_COLOR, pts);
+    p.to_svg(super::SIZE.0, super::SIZE.1)
+}
+
 /// One named curve of a load-spectrum figure: name, colour, spectrum.
 pub type SpectrumCurve = (String, Rgb, Vec<(f64, f64)>);
 

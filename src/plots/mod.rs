@@ -23,7 +23,9 @@ pub mod comfort;
 mod fatigue;
 mod layout;
 
-pub use fatigue::{SpectrumCurve, load_spectrum_figure, matrix_figure, spectrum_figure};
+pub use fatigue::{
+    SpectrumCurve, level_crossing_figure, load_spectrum_figure, matrix_figure, spectrum_figure,
+};
 
 use chart::{LinePlot, Marker, ROAD_COLOR, RWF_COLOR, Rgb, SCP_COLOR, Series, VLine, stack_svg};
 use envsim_road::iso8608::{CLASSIFY_N_MAX, CLASSIFY_N_MIN, N0};

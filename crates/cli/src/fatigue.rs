@@ -6,9 +6,9 @@ use std::io::Write;
 
 use anyhow::{Context, Result};
 use envsim::fatigue::{
-    Classes, Counter, Cycle, DamageModel, DelSum, Error as FatigueError, Knee, Matrix,
-    MeanCorrection, Method, Options, ResidueMethod, SnCurve, from_to, load_spectrum, range_mean,
-    range_pair,
+    Classes, Counter, Cycle, DamageModel, DelSum, Error as FatigueError, Knee, LevelCrossings,
+    Matrix, MeanCorrection, Method, Options, ResidueMethod, SnCurve, TurningPoints, add_range_pair,
+    from_to, load_spectrum, range_mean, range_pair,
 };
 
 use crate::UsageError;
@@ -35,7 +35,10 @@ then the residue (--residue half: each range 0.5; repeated: the residue
 followed by itself counted again; none). start and end are 0-based indices
 of the samples (data rows). --matrix from-to|range-mean|range-pair (needs the
 classes) writes the nonzero cells instead: from,to,count / range,mean,count /
-range,count (every range class). Memory: the residue (and the matrix).";
+range,count (every range class); --matrix level-crossing (needs the classes)
+writes level,count: the upward crossings of each interior class boundary by
+the turning points (--residue and --method do not apply). Memory: the residue
+(and the matrix).";
 
 const DAMAGE_EXAMPLES: &str = "\
 Examples:
@@ -180,6 +183,20 @@ impl CountArgs {
         }
         Ok(())
     }
+
+    /// The level crossings of the column on `classes` (streamed: the
+    /// turning points go to the counts as they are confirmed).
+    fn crossings(&self, opts: &Options, classes: &Classes) -> Result<LevelCrossings> {
+        let mut reader = ColumnReader::open(&self.input, &self.column, &CsvFormat::default())?;
+        let mut tp = TurningPoints::new(opts).map_err(usage)?;
+        let mut lc = LevelCrossings::new(classes);
+        while let Some((line, v)) = reader.next_value()? {
+            tp.push(v, &mut |p| lc.push(p))
+                .with_context(|| format!("{}:{line}: column '{}'", reader.name(), self.column))?;
+        }
+        tp.finish(&mut |p| lc.push(p));
+        Ok(lc)
+    }
 }
 
 /// Arguments of `envsim rainflow`.
@@ -206,6 +223,7 @@ enum Kind {
     FromTo,
     RangeMean,
     RangePair,
+    LevelCrossing,
 }
 
 /// Runs `envsim rainflow`.
@@ -216,9 +234,10 @@ pub fn run_rainflow(args: RainflowArgs) -> Result<()> {
         Some("from-to") => Some(Kind::FromTo),
         Some("range-mean") => Some(Kind::RangeMean),
         Some("range-pair") => Some(Kind::RangePair),
+        Some("level-crossing") => Some(Kind::LevelCrossing),
         Some(other) => {
             return Err(UsageError(format!(
-                "--matrix: unknown '{other}' (expected from-to, range-mean or range-pair)"
+                "--matrix: unknown '{other}' (expected from-to, range-mean, range-pair or level-crossing)"
             ))
             .into());
         }
@@ -232,21 +251,19 @@ pub fn run_rainflow(args: RainflowArgs) -> Result<()> {
         )
         .into());
     };
+    if let Kind::LevelCrossing = kind {
+        return write_crossings(&args, &opts, &classes);
+    }
     let mut m: Matrix = match kind {
         Kind::FromTo => from_to(&[], &classes),
         _ => range_mean(&[], &classes),
     };
     let mut pair = range_pair(&[], &classes);
     args.count.count(&opts, |c| {
-        let one = std::slice::from_ref(c);
         match kind {
-            Kind::FromTo => add(&mut m, &from_to(one, &classes)),
-            Kind::RangeMean => add(&mut m, &range_mean(one, &classes)),
-            Kind::RangePair => {
-                for (p, q) in pair.iter_mut().zip(range_pair(one, &classes)) {
-                    p.1 += q.1;
-                }
-            }
+            Kind::FromTo => m.add_from_to(c, &classes),
+            Kind::RangeMean => m.add_range_mean(c, &classes),
+            Kind::RangePair | Kind::LevelCrossing => add_range_pair(&mut pair, c, &classes),
         }
         Ok(())
     })?;
@@ -290,10 +307,31 @@ pub fn run_rainflow(args: RainflowArgs) -> Result<()> {
     }
 }
 
-fn add(m: &mut Matrix, one: &Matrix) {
-    for (a, b) in m.counts.iter_mut().zip(&one.counts) {
-        *a += b;
+/// `envsim rainflow --matrix level-crossing`: `level,count`, and with
+/// `--plot` the crossings against the level.
+fn write_crossings(args: &RainflowArgs, opts: &Options, classes: &Classes) -> Result<()> {
+    for (flag, value, default) in [
+        ("--residue", &args.count.residue, "half"),
+        ("--method", &args.count.method, "four-point"),
+    ] {
+        if value != default {
+            return Err(UsageError(format!(
+                "{flag} does not apply to --matrix level-crossing (the crossings of the turning points)"
+            ))
+            .into());
+        }
     }
+    let lc = args.count.crossings(opts, classes)?.counts();
+    args.plot.write(|| {
+        let pts: Vec<(f64, f64)> = lc.iter().map(|&(l, n)| (l, n as f64)).collect();
+        envsim::plots::level_crossing_figure(&pts, &args.count.column)
+    })?;
+    let inputs = [args.count.input.as_str()];
+    let mut out = CsvOut::create(args.output.as_deref(), &inputs, &["level", "count"])?;
+    for (l, n) in &lc {
+        out.row(&[*l, *n as f64])?;
+    }
+    out.finish()
 }
 
 /// The load spectrum of a range histogram.

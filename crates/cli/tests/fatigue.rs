@@ -167,6 +167,45 @@ fn matrices_sum_to_the_cycle_count() {
     }
 }
 
+/// `--matrix level-crossing` against a brute force on the samples: the
+/// classed signal crosses level `b` upwards between samples `i` and `i+1`
+/// where `c[i] < b < c[i+1]` (the samples between turning points are
+/// monotone, so the turning points cross the same levels).
+#[test]
+fn level_crossings_are_the_brute_force() {
+    let (v, p) = signal(2000);
+    let c: Vec<f64> = v.iter().map(|x| -20.0 + (x + 20.0).floor() + 0.5).collect();
+    let words = "rainflow {P} -c fz --classes 40 --class-width 1 --class-offset -20 --matrix level-crossing";
+    let (code, out, err) = runw(&p, words);
+    assert_eq!(code, 0, "{err}");
+    let rows: Vec<(f64, f64)> = out
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let (a, b) = l.split_once(',').unwrap();
+            (a.parse().unwrap(), b.parse().unwrap())
+        })
+        .collect();
+    assert_eq!(out.lines().next(), Some("level,count"));
+    assert_eq!(rows.len(), 39);
+    let mut any = 0.0;
+    for (j, &(level, n)) in rows.iter().enumerate() {
+        let b = -20.0 + (j + 1) as f64;
+        assert_eq!(level, b);
+        let brute = c.windows(2).filter(|w| w[0] < b && b < w[1]).count() as f64;
+        assert_eq!(n, brute, "level {b}");
+        any += n;
+    }
+    assert!(any > 100.0, "the walk crosses levels: {any}");
+    for flag in ["--residue none", "--method astm"] {
+        let (code, _, err) = runw(&p, &format!("{words} {flag}"));
+        assert_eq!(code, 2, "{flag}: {err}");
+        assert!(err.contains(flag.split(' ').next().unwrap()), "{err}");
+    }
+    let (code, _, err) = runw(&p, "rainflow {P} -c fz --matrix level-crossing");
+    assert_eq!(code, 2, "{err}");
+}
+
 #[test]
 fn bad_data_names_the_line_and_nothing_is_half_written() {
     let p = tmp("bad.csv", "# a comment\nt,fz\n0,1\n0.1,3\n0.2,nan\n");

@@ -68,7 +68,10 @@ pub use options::{Classes, Method, Options, ResidueMethod};
 pub use par::rainflow_par;
 pub use residue::Residue;
 pub use signal::{SignalDamage, signal_damage};
-pub use spectra::{Matrix, from_to, level_crossings, load_spectrum, range_mean, range_pair};
+pub use spectra::{
+    LevelCrossings, Matrix, add_range_pair, from_to, level_crossings, load_spectrum, range_mean,
+    range_pair,
+};
 pub use turning::{Point, TurningPoints, turning_points};
 
 /// One rainflow cycle (or half cycle) between two turning points.

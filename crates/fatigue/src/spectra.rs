@@ -32,6 +32,31 @@ impl Matrix {
         let n = self.cols.len();
         self.counts[i * n + j] += v;
     }
+
+    /// Adds one cycle to a from-to matrix made by [`from_to`] on `classes`
+    /// (a stream of cycles, one cell at a time).
+    pub fn add_from_to(&mut self, cy: &Cycle, classes: &Classes) {
+        self.add(
+            classes.class_of_midpoint(cy.from),
+            classes.class_of_midpoint(cy.to),
+            cy.count,
+        );
+    }
+
+    /// Adds one cycle to a range-mean matrix made by [`range_mean`] on
+    /// `classes`.
+    pub fn add_range_mean(&mut self, cy: &Cycle, classes: &Classes) {
+        let ncol = 2 * classes.count() - 1;
+        let i = ((2.0 * (cy.mean() - classes.offset()) / classes.width()).round() as isize - 1)
+            .clamp(0, ncol as isize - 1) as usize;
+        self.add(range_class(classes, cy.range()), i, cy.count);
+    }
+}
+
+/// Adds one cycle to a range-pair histogram made by [`range_pair`] on
+/// `classes`.
+pub fn add_range_pair(h: &mut [(f64, f64)], cy: &Cycle, classes: &Classes) {
+    h[range_class(classes, cy.range())].1 += cy.count;
 }
 
 /// The range class of a range on classes (ranges are whole numbers of widths).
@@ -54,7 +79,7 @@ pub fn range_pair(cycles: &[Cycle], classes: &Classes) -> Vec<(f64, f64)> {
         .map(|j| (j as f64 * classes.width(), 0.0))
         .collect();
     for cy in cycles {
-        h[range_class(classes, cy.range())].1 += cy.count;
+        add_range_pair(&mut h, cy, classes);
     }
     h
 }
@@ -65,11 +90,7 @@ pub fn from_to(cycles: &[Cycle], classes: &Classes) -> Matrix {
     let mids: Vec<f64> = (0..classes.count()).map(|j| classes.midpoint(j)).collect();
     let mut m = Matrix::zeros(mids.clone(), mids);
     for cy in cycles {
-        m.add(
-            classes.class_of_midpoint(cy.from),
-            classes.class_of_midpoint(cy.to),
-            cy.count,
-        );
+        m.add_from_to(cy, classes);
     }
     m
 }
@@ -83,33 +104,79 @@ pub fn range_mean(cycles: &[Cycle], classes: &Classes) -> Matrix {
         .map(|i| classes.offset() + (i as f64 + 1.0) * 0.5 * w)
         .collect();
     let mut m = Matrix::zeros(rows, cols);
-    let ncol = 2 * classes.count() - 1;
     for cy in cycles {
-        let i = ((2.0 * (cy.mean() - classes.offset()) / w).round() as isize - 1)
-            .clamp(0, ncol as isize - 1) as usize;
-        m.add(range_class(classes, cy.range()), i, cy.count);
+        m.add_range_mean(cy, classes);
     }
     m
 }
 
 /// Level crossings: for each interior class boundary `offset + j·width`,
 /// `j = 1 .. count-1`, the number of upward crossings by the turning points
-/// (classed values never lie on a boundary).
+/// (classed values never lie on a boundary). See [`LevelCrossings`] for a
+/// stream.
 pub fn level_crossings(points: &[Point], classes: &Classes) -> Vec<(f64, u64)> {
-    let mut lc: Vec<(f64, u64)> = (1..classes.count())
-        .map(|j| (classes.offset() + j as f64 * classes.width(), 0))
-        .collect();
-    for w in points.windows(2) {
-        if w[1].value > w[0].value {
-            let lo = classes.class_of_midpoint(w[0].value);
-            let hi = classes.class_of_midpoint(w[1].value);
-            // Crosses the boundaries above classes lo .. hi-1.
-            for e in &mut lc[lo..hi] {
-                e.1 += 1;
-            }
+    let mut lc = LevelCrossings::new(classes);
+    for &p in points {
+        lc.push(p);
+    }
+    lc.counts()
+}
+
+/// Level crossings counted as turning points arrive ([`level_crossings`]
+/// on a stream): memory is one count per class boundary and the last point.
+///
+/// ```
+/// use envsim_fatigue::{Classes, LevelCrossings, Options, TurningPoints};
+/// let c = Classes::new(4, 1.0, 0.0).unwrap();
+/// let mut tp = TurningPoints::new(&Options { classes: Some(c), ..Default::default() }).unwrap();
+/// let mut lc = LevelCrossings::new(&c);
+/// for x in [0.5, 3.5, 1.5, 2.5, 0.2] {
+///     tp.push(x, &mut |p| lc.push(p)).unwrap();
+/// }
+/// tp.finish(&mut |p| lc.push(p));
+/// assert_eq!(lc.counts(), [(1.0, 1), (2.0, 2), (3.0, 1)]);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct LevelCrossings {
+    classes: Classes,
+    counts: Vec<u64>,
+    last: Option<f64>,
+}
+
+impl LevelCrossings {
+    /// No crossings yet, on `classes`.
+    pub fn new(classes: &Classes) -> LevelCrossings {
+        LevelCrossings {
+            classes: *classes,
+            counts: vec![0; classes.count() - 1],
+            last: None,
         }
     }
-    lc
+
+    /// The next turning point (a class midpoint, as the detector gives it).
+    pub fn push(&mut self, p: Point) {
+        if let Some(prev) = self.last
+            && p.value > prev
+        {
+            let lo = self.classes.class_of_midpoint(prev);
+            let hi = self.classes.class_of_midpoint(p.value);
+            // Crosses the boundaries above classes lo .. hi-1.
+            for n in &mut self.counts[lo..hi] {
+                *n += 1;
+            }
+        }
+        self.last = Some(p.value);
+    }
+
+    /// `(level, upward crossings)` for each interior class boundary, lowest
+    /// first.
+    pub fn counts(&self) -> Vec<(f64, u64)> {
+        let c = &self.classes;
+        (1..c.count())
+            .map(|j| c.offset() + j as f64 * c.width())
+            .zip(self.counts.iter().copied())
+            .collect()
+    }
 }
 
 /// The cumulative load spectrum (Kollektiv): for each distinct range `r`,

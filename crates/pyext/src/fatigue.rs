@@ -1,10 +1,11 @@
 //! Python bindings of `envsim::fatigue`: `rainflow`, `damage`,
-//! `damage_equivalent_load`, and the chunk step of `envsim.dask.rainflow`.
+//! `damage_equivalent_load`, `level_crossings`, and the chunk step of `envsim.dask.rainflow`.
 //! Glue only: keyword names in, library calls with the GIL released.
 
 use envsim::fatigue::{
-    Classes, Counter, CounterState, Cycle, DamageModel, DelSum, Error, Knee, MeanCorrection,
-    Method, Options, ResidueMethod, SnCurve, rainflow_par, signal_damage,
+    Classes, Counter, CounterState, Cycle, DamageModel, DelSum, Error, Knee, LevelCrossings,
+    MeanCorrection, Method, Options, ResidueMethod, SnCurve, TurningPoints, rainflow_par,
+    signal_damage,
 };
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
@@ -216,6 +217,45 @@ fn damage_equivalent_load(
     Ok(r.del.unwrap_or(0.0))
 }
 
+/// Level crossings of `x` on `classes=(count, width, offset)`: the upward
+/// crossings of each interior class boundary `offset + j*width`
+/// (`j = 1 .. count-1`) by the turning points (with the `hysteresis` gate,
+/// as :func:`rainflow` finds them; values classed first). Returns a
+/// structured array with fields `level` (float64) and `count` (int64).
+#[pyfunction]
+#[pyo3(signature = (x, *, classes, hysteresis=0.0))]
+fn level_crossings<'py>(
+    py: Python<'py>,
+    x: &Bound<'py, PyAny>,
+    classes: (usize, f64, f64),
+    hysteresis: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let o = options(hysteresis, Some(classes), "half", "four-point")?;
+    let c = o
+        .classes
+        .ok_or_else(|| bad_input("classes=(count, width, offset) is required"))?;
+    let xs = slice(x, "x")?;
+    let lc = crate::array::compute(py, xs.len(), move || {
+        let mut tp = TurningPoints::new(&o)?;
+        let mut lc = LevelCrossings::new(&c);
+        for &v in &xs {
+            tp.push(v, &mut |p| lc.push(p))?;
+        }
+        tp.finish(&mut |p| lc.push(p));
+        Ok(lc.counts())
+    })?
+    .map_err(|e: Error| py_err(e, false))?;
+    let np = py.import("numpy")?;
+    let kw = PyDict::new(py);
+    kw.set_item("dtype", vec![("level", "f8"), ("count", "i8")])?;
+    let out = np.call_method("empty", (lc.len(),), Some(&kw))?;
+    let levels: Vec<f64> = lc.iter().map(|p| p.0).collect();
+    let counts: Vec<i64> = lc.iter().map(|p| p.1 as i64).collect();
+    out.set_item("level", levels.into_pyarray(py))?;
+    out.set_item("count", counts.into_pyarray(py))?;
+    Ok(out)
+}
+
 /// One chunk of a count carried from chunk to chunk (`envsim.dask.rainflow`):
 /// goes on from `state` (None: the start), returns the cycles closed in this
 /// chunk (with the residue's when `last`) and the state after it (None when
@@ -266,6 +306,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rainflow, m)?)?;
     m.add_function(wrap_pyfunction!(damage, m)?)?;
     m.add_function(wrap_pyfunction!(damage_equivalent_load, m)?)?;
+    m.add_function(wrap_pyfunction!(level_crossings, m)?)?;
     m.add_function(wrap_pyfunction!(_rainflow_chunk, m)?)?;
     Ok(())
 }
