@@ -192,3 +192,44 @@ def test_dask_rainflow_bit_equal_on_a_local_cluster():
             bad = sig.copy()
             bad[150_000] = np.nan
             edask.rainflow(da.from_array(bad, chunks=40_000))
+
+
+def test_level_crossings_brute_force_and_rfcnt():
+    """Upward crossings of each interior class boundary: a brute force on the
+    classed samples (c[i] < b < c[i+1]) and rfcnt's SLOPES_UP counts."""
+    rfcnt = pytest.importorskip("rfcnt")
+    for seed in range(3):
+        x = walk(5000, seed)
+        n = 60
+        w = (x.max() - x.min()) / (n - 2)
+        o = x.min() - w
+        lc = envsim.level_crossings(x, classes=(n, w, o))
+        assert lc.dtype.names == ("level", "count")
+        assert lc.dtype["count"] == np.int64
+        levels = o + np.arange(1, n) * w
+        np.testing.assert_array_equal(lc["level"], levels)
+        c = o + (np.floor((x - o) / w) + 0.5) * w
+        brute = np.array([np.sum((c[:-1] < b) & (c[1:] > b)) for b in levels])
+        assert brute.sum() > 100
+        np.testing.assert_array_equal(lc["count"], brute)
+        r = rfcnt.rfc(
+            x, class_width=w, class_count=n, class_offset=o, hysteresis=0.0,
+            residual_method=rfcnt.ResidualMethod.NONE, lc_method=rfcnt.LCMethod.SLOPES_UP,
+            spread_damage=0,
+        )
+        theirs = np.asarray(r["lc"])
+        # rfcnt lists the upper edge of every class; the last is never crossed.
+        np.testing.assert_allclose(theirs[: n - 1, 0], levels, rtol=1e-12)
+        np.testing.assert_array_equal(theirs[: n - 1, 1], brute)
+    # The gate removes small reversals: fewer or equal crossings, never more.
+    x = walk(5000, 9)
+    cl = (40, (x.max() - x.min()) / 38, x.min() - (x.max() - x.min()) / 38)
+    c0 = envsim.level_crossings(x, classes=cl)["count"]
+    c1 = envsim.level_crossings(x, classes=cl, hysteresis=3 * cl[1])["count"]
+    assert np.all(c1 <= c0) and c1.sum() < c0.sum()
+    with pytest.raises(envsim.EnvsimError, match=r"x\[3\]"):
+        envsim.level_crossings(np.array([0.0, 1.0, 2.0, np.nan]), classes=(4, 1.0, 0.0))
+    with pytest.raises(envsim.EnvsimError, match="outside the classes"):
+        envsim.level_crossings(np.array([0.0, 9.0]), classes=(4, 1.0, 0.0))
+    with pytest.raises(envsim.EnvsimError, match="hysteresis"):
+        envsim.level_crossings(x, classes=cl, hysteresis=-1.0)

@@ -227,3 +227,26 @@ fn matrices_spectrum_and_crossings_by_hand() {
         Err(Error::OutsideClasses { index: 7, .. })
     ));
 }
+
+proptest::proptest! {
+    /// Level crossings against a brute force on the brute-force turning
+    /// points (common::brute_turning), with and without the gate: for every
+    /// boundary `b`, the rising pairs `p < b < q`.
+    #[test]
+    fn level_crossings_are_the_brute_force(
+        x in proptest::collection::vec(-9.9f64..9.9, 0..200),
+        h in proptest::prop_oneof![proptest::strategy::Just(0.0), 0.0f64..3.0],
+    ) {
+        let c = Classes::new(20, 1.0, -10.0).unwrap();
+        let o = Options { hysteresis: h, classes: Some(c), ..Default::default() };
+        let tp = common::brute_turning(&x, h, Some((20, 1.0, -10.0)));
+        let lc = level_crossings(&turning_points(&x, &o).unwrap(), &c);
+        proptest::prop_assert_eq!(lc.len(), 19);
+        for (j, &(level, n)) in lc.iter().enumerate() {
+            let b = -10.0 + (j + 1) as f64;
+            proptest::prop_assert_eq!(level, b);
+            let brute = tp.windows(2).filter(|w| w[0].0 < b && b < w[1].0).count() as u64;
+            proptest::prop_assert_eq!(n, brute, "level {}", b);
+        }
+    }
+}
