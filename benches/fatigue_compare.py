@@ -5,7 +5,10 @@ rainflow + Palmgren-Miner damage (k = 5). rfcnt (C) counts on 100 classes
 (it always classes); envsim is timed on the same classes and on the raw
 floats. fatpack (numpy + Python) is timed on 10**6 samples and reported per
 sample. Then the CLI (`envsim damage`) on CSV files of 10**6 and 10**7 rows:
-wall time and peak RSS (flat memory: the residue is all it holds).
+wall time and peak RSS (flat memory: the residue is all it holds), and fed
+through a pipe by benches/fatigue_stream.py (no file) at the row counts in
+FATIGUE_PIPE_ROWS (default 10**6,10**7; the README's 10**8 row:
+FATIGUE_PIPE_ROWS=1000000,10000000,100000000).
 
 Run by `make compare` (after the wheel is installed); FATIGUE_N overrides 10**7.
 """
@@ -109,6 +112,21 @@ def cli(x):
             rss = int(r.stderr.strip().splitlines()[-1]) / 1024
             print(f"CLI envsim damage, {rows:>9d} rows: {t:6.2f} s, {t / rows * 1e9:6.1f} ns/row, peak RSS {rss:.1f} MB")
             sys.stdout.flush()
+    gen = os.path.join(os.path.dirname(os.path.abspath(__file__)), "fatigue_stream.py")
+    for rows in os.environ.get("FATIGUE_PIPE_ROWS", "1000000,10000000").split(","):
+        rows = int(rows)
+        gen_p = subprocess.Popen([sys.executable, gen, str(rows)], stdout=subprocess.PIPE)
+        t0 = time.perf_counter()
+        r = subprocess.run(
+            ["/usr/bin/time", "-f", "%M", exe, "damage", "-", "--column", "fz", "--k", "5", "--sd", "1", "--nd", "1e6"],
+            stdin=gen_p.stdout, capture_output=True, text=True, check=True,
+        )
+        gen_p.stdout.close()
+        gen_p.wait()
+        t = time.perf_counter() - t0
+        rss = int(r.stderr.strip().splitlines()[-1]) / 1024
+        print(f"CLI envsim damage -, {rows:>9d} rows piped: {t:6.2f} s, peak RSS {rss:.1f} MB; {r.stdout.strip()}")
+        sys.stdout.flush()
 
 
 if __name__ == "__main__":
