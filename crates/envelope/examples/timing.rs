@@ -4,7 +4,9 @@
 //! With FILE (raw little-endian f64, as numpy's `z.tofile(FILE)` writes) the
 //! profile is read from it, so that the Python call can be timed on the same
 //! array (`benches/scipy_cmp/envelope.py`); each line also gives the sum of
-//! `w` (`{:?}`) to show that both computed the same numbers.
+//! `w` (`{:?}`) to show that both computed the same numbers. `TIMING_MODELS`
+//! (e.g. `rwf,dec`) runs only those models, once each (for callgrind:
+//! `TIMING_MODELS=rwf valgrind --tool=callgrind target/release/examples/timing 100000`).
 use std::time::Instant;
 
 use envsim_envelope::{CamParams, Envelope, Model, R0};
@@ -53,9 +55,16 @@ fn main() {
         Model::Rwf { radius: R0 },
         Model::Dec(CamParams::tno(4000.0)),
     ] {
+        let only = std::env::var("TIMING_MODELS").ok();
+        if only
+            .as_deref()
+            .is_some_and(|o| !o.split(',').any(|m| m == model.name()))
+        {
+            continue;
+        }
         let env = Envelope::new(model.clone(), dx).unwrap();
         let (mut best, mut sum) = (f64::INFINITY, 0.0);
-        for _ in 0..3 {
+        for _ in 0..if only.is_some() { 1 } else { 3 } {
             let t = Instant::now();
             let out = env.apply(&z).unwrap();
             std::hint::black_box(&out);

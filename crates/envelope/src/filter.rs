@@ -331,23 +331,7 @@ impl Envelope {
     pub(crate) fn dilate_into(&self, z: &[f64], h: &mut [f64]) {
         match &self.kernel {
             None => h.copy_from_slice(z),
-            Some(k) => {
-                let mut d = Dilator::new(k.clone());
-                let lat = d.latency();
-                let mut out = 0;
-                for &zi in z {
-                    if let Some(v) = d.push(zi) {
-                        h[out] = v;
-                        out += 1;
-                    }
-                }
-                while let Some(v) = d.flush_one() {
-                    h[out] = v;
-                    out += 1;
-                }
-                debug_assert_eq!(out, z.len());
-                let _ = lat;
-            }
+            Some(k) => crate::blocks::dilate(z, k, h),
         }
     }
 

@@ -66,6 +66,7 @@
 
 use serde::{Deserialize, Serialize};
 
+mod blocks;
 pub mod brute;
 mod cam;
 mod dilate;
@@ -77,6 +78,7 @@ pub mod lanes;
 mod par;
 mod spec;
 mod stream;
+mod vector;
 
 pub use cam::{CamParams, TyreGeometry, paper_half_contact_length};
 pub use dynamic::{ContactLength, DynamicTandem};
