@@ -27,8 +27,10 @@ use crate::dilate::Dilator;
 use crate::vector::{Lanes, V, max};
 /// Taps per group; also the block length of the height maxima.
 const T: usize = 8;
+/// Blocks of [`T`] samples per vector of [`V`] outputs.
+const VB: usize = V / T;
 /// Vectors per chunk (the tables of road maxima are rebuilt per chunk).
-const CHUNK: usize = 512;
+const CHUNK: usize = 256;
 
 /// The instruction sets the group loop is compiled for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -112,8 +114,8 @@ impl Taps {
                 gx[o..o + T].iter().copied().fold(f64::NEG_INFINITY, max)
             })
             .collect();
-        // The longest range of blocks a side bound reads: mhi - mlo + 2 blocks.
-        let longest = (mhi - mlo + 2) as usize;
+        // The longest range of blocks a side bound reads.
+        let longest = (mhi - mlo + 1) as usize + VB;
         let levels = (usize::BITS - longest.leading_zeros()) as usize;
         Taps {
             mlo,
@@ -135,14 +137,15 @@ pub(crate) fn dilate(z: &[f64], kernel: &Arc<Kernel>, h: &mut [f64]) {
 pub(crate) fn dilate_at(z: &[f64], kernel: &Arc<Kernel>, taps: &Taps, h: &mut [f64], level: Level) {
     let n = z.len();
     let w = kernel.half_width();
-    // Vectors b0 (outputs T b0 .. T b0 + V) whose reads stay inside z:
-    // T (b0 + mlo) >= 0 and T (b0 + mhi + 2) <= n.
+    // Vectors at block b0 (outputs T b0 .. T b0 + V) whose reads stay inside
+    // z: T (b0 + mlo) >= 0 and T (b0 + mhi + VB + 1) <= n.
     let blo = (-taps.mlo) as usize;
-    let bhi_end = (n / T).saturating_sub(taps.mhi as usize + 1); // exclusive
-    if bhi_end <= blo + 1 {
+    let nv = (n / T).saturating_sub(taps.mhi as usize + VB + blo) / VB;
+    if nv < 2 {
         fh(z, kernel, 0, h);
         return;
     }
+    let bhi_end = blo + nv * VB;
     let (a, e) = (blo * T, bhi_end * T);
     // Outputs [0, a): the envelope on z[0 .. a + w].
     fh(&z[..(a + w).min(n)], kernel, 0, &mut h[..a]);
@@ -152,8 +155,8 @@ pub(crate) fn dilate_at(z: &[f64], kernel: &Arc<Kernel>, taps: &Taps, h: &mut [f
     let mut st = Vec::new();
     let mut b = blo;
     while b < bhi_end {
-        let nb = CHUNK.min(bhi_end - b);
-        let out = &mut h[b * T..(b + nb) * T];
+        let nb = CHUNK.min((bhi_end - b) / VB);
+        let out = &mut h[b * T..(b + nb * VB) * T];
         match level {
             Level::Base => chunk::<[f64; V]>(z, taps, b, nb, &mut st, out),
             #[cfg(target_arch = "x86_64")]
@@ -175,7 +178,7 @@ pub(crate) fn dilate_at(z: &[f64], kernel: &Arc<Kernel>, taps: &Taps, h: &mut [f
                 }
             }
         }
-        b += nb;
+        b += nb * VB;
     }
 }
 
@@ -213,7 +216,7 @@ fn chunk_avx512(z: &[f64], taps: &Taps, b: usize, nb: usize, st: &mut Vec<f64>, 
     chunk::<crate::vector::Avx512>(z, taps, b, nb, st, out)
 }
 
-/// Vectors `b .. b + nb` (outputs `T b .. T (b + nb)`, written to `out`).
+/// `nb` vectors from block `b` (outputs `T b .. T (b + nb VB)`, written to `out`).
 #[inline(always)]
 fn chunk<L: Lanes>(
     z: &[f64],
@@ -224,15 +227,16 @@ fn chunk<L: Lanes>(
     out: &mut [f64],
 ) {
     let (mlo, mhi) = (taps.mlo, taps.mhi);
-    // Blocks of T samples read by the chunk: b + mlo ..= b + nb - 1 + mhi + 1.
+    // Blocks of T samples read by the chunk: b + mlo ..= b + (nb - 1) VB + mhi + VB.
     let base = (b as isize + mlo) as usize;
-    let len = (nb as isize - 1 + mhi + 2 - mlo) as usize;
+    let len = ((nb * VB) as isize + mhi - mlo + 1) as usize;
     let levels = taps.levels;
     st.clear();
-    st.resize(levels * len, 0.0);
-    for (i, m) in st[..len].iter_mut().enumerate() {
-        let s = (base + i) * T;
-        let blk: &[f64; T] = z[s..s + T].try_into().expect("T samples");
+    st.resize((levels + 1) * len, 0.0);
+    for (m, blk) in st[..len]
+        .iter_mut()
+        .zip(z[base * T..(base + len) * T].chunks_exact(T))
+    {
         *m = blk.iter().copied().fold(f64::NEG_INFINITY, max);
     }
     for k in 1..levels {
@@ -241,14 +245,25 @@ fn chunk<L: Lanes>(
         let prev = &prev[(k - 1) * len..];
         let cur = &mut cur[..len];
         let cut = len.saturating_sub(half);
-        for i in 0..cut {
-            cur[i] = max(prev[i], prev[i + half]);
+        for (c, (&x, &y)) in cur.iter_mut().zip(prev.iter().zip(&prev[half..])) {
+            *c = max(x, y);
         }
         cur[cut..].copy_from_slice(&prev[cut..]);
     }
-    let st: &[f64] = st;
+    // gb[i]: the largest height in blocks i ..= i + VB (what group 0 of the
+    // vector at block i reads), after the levels.
+    let (st, gb) = st.split_at_mut(levels * len);
+    {
+        let k = (usize::BITS - 1 - (VB + 1).leading_zeros()) as usize;
+        let lvl = &st[k * len..(k + 1) * len];
+        let d = VB + 1 - (1 << k);
+        for (g, (&x, &y)) in gb.iter_mut().zip(lvl.iter().zip(&lvl[d..])) {
+            *g = max(x, y);
+        }
+    }
+    let (st, gb): (&[f64], &[f64]) = (st, gb);
     // The two sparse-table entries whose max is the largest height in the
-    // blocks lo ..= hi (relative to the vector's first block, v + 0).
+    // blocks lo ..= hi (relative to the first block vector 0's groups read).
     let query = |lo: isize, hi: isize| -> [usize; 2] {
         let n = (hi - lo + 1) as usize;
         let k = (usize::BITS - 1 - n.leading_zeros()) as usize;
@@ -257,8 +272,9 @@ fn chunk<L: Lanes>(
             k * len + (hi + 1) as usize - (1 << k),
         ]
     };
-    // Per group m (index m - mlo): the bound of its super-group (m and the
-    // next SUPER - 1 groups away from 0) and of all groups from m outwards.
+    // Per group m (index m - mlo): the bound of its super-group
+    // (m and the next SUPER - 1 groups away from 0) and of all groups from m
+    // outwards. Groups s ..= e read blocks s - mlo ..= e - mlo + VB.
     let plan: Vec<[[usize; 2]; 2]> = (mlo..=mhi)
         .map(|m| {
             let (sup, rest) = if m >= 0 {
@@ -268,14 +284,16 @@ fn chunk<L: Lanes>(
                 let e = (m - SUPER as isize + 1).max(mlo);
                 ((e, m), (mlo, m))
             };
+            let vb = VB as isize;
             [
-                query(sup.0 - mlo, sup.1 - mlo + 1),
-                query(rest.0 - mlo, rest.1 - mlo + 1),
+                query(sup.0 - mlo, sup.1 - mlo + vb),
+                query(rest.0 - mlo, rest.1 - mlo + vb),
             ]
         })
         .collect();
     let ctx = Ctx {
         st,
+        gb,
         gx: &taps.gx,
         gmax: &taps.gmax,
         plan: &plan,
@@ -284,7 +302,7 @@ fn chunk<L: Lanes>(
         mhi,
     };
     for v in 0..nb {
-        let p0 = (b + v) * T;
+        let p0 = (b + v * VB) * T;
         let mut best = group(ctx.gx, z, mlo, p0, 0, L::neg_inf());
         let mut floor = best.lowest();
         let (mut left, mut right) = (-1isize, 1isize);
@@ -296,7 +314,7 @@ fn chunk<L: Lanes>(
                 left = ctx.side(v, p0, left, -1, &mut best, &mut floor);
             }
         }
-        best.store(&mut out[v * T..]);
+        best.store(&mut out[v * V..]);
     }
 }
 
@@ -307,6 +325,8 @@ const SUPER: usize = 4;
 struct Ctx<'a> {
     /// Sparse table of block maxima (level k at `k * len`).
     st: &'a [f64],
+    /// `gb[i]`: the largest height of blocks `i ..= i + VB`.
+    gb: &'a [f64],
     gx: &'a [f64],
     gmax: &'a [f64],
     plan: &'a [[[usize; 2]; 2]],
@@ -319,7 +339,8 @@ impl Ctx<'_> {
     /// Largest height of the two table entries `q`, for vector `v`.
     #[inline(always)]
     fn height(&self, v: usize, q: [usize; 2]) -> f64 {
-        max(self.st[v + q[0]], self.st[v + q[1]])
+        let r = v * VB;
+        max(self.st[r + q[0]], self.st[r + q[1]])
     }
 
     /// The super-group of vector `v` (first output `p0`) starting at group
@@ -350,9 +371,8 @@ impl Ctx<'_> {
                 if mm == stop {
                     return stop;
                 }
-                let i = v + (mm - self.mlo) as usize;
-                let gmm = self.gmax[(mm - self.mlo) as usize];
-                if max(self.st[i], self.st[i + 1]) + gmm > *floor {
+                let gj = (mm - self.mlo) as usize;
+                if self.gb[v * VB + gj] + self.gmax[gj] > *floor {
                     *best = group(self.gx, self.z, self.mlo, p0, mm, *best);
                     *floor = best.lowest();
                 }

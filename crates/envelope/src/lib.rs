@@ -31,14 +31,22 @@
 //!   slope. Non-finite heights are an error ([`Error::NonFinite`]).
 //!
 //! ## Cost
-//! The dilation is the incremental upper envelope of Felzenszwalb and
-//! Huttenlocher: concave kernels cross at most once, so the winning
-//! candidates form a stack of sites and breakpoints, amortised O(1) per sample
-//! whatever the window (closed-form crossing for the circle, a binary search
-//! in the table for the super-ellipse). It evaluates the same sums as the
-//! brute force of [`brute`] and returns the same numbers bit for bit. The
-//! streaming form ([`Stream`]) has a fixed latency ([`Envelope::latency`]) and
-//! O(window) memory.
+//! [`Envelope::apply`] evaluates the defining maximum for 16 outputs at a
+//! time, eight taps at a time (one vector add and max per tap, AVX2 or
+//! AVX-512 when the CPU has them), and skips every group of taps that cannot
+//! win: its largest road height (block maxima and a sparse table over them)
+//! plus its largest kernel value is not above the smallest of the 16 running
+//! maxima. Each side stops when nothing left on it can win. It evaluates a
+//! subset of the sums the brute force of [`brute`] compares, containing the
+//! largest, so it returns the same numbers bit for bit.
+//! The streaming form ([`Stream`]), and the batch filter within a kernel
+//! width of the profile ends, use the incremental upper envelope of
+//! Felzenszwalb and Huttenlocher: concave kernels cross at most once, so the
+//! winning candidates form a stack of sites and breakpoints, amortised O(1)
+//! per sample whatever the window (closed-form crossing for the circle, a
+//! search in the table for the super-ellipse), with a fixed latency
+//! ([`Envelope::latency`]) and O(window) memory; it too equals the brute force
+//! bit for bit.
 //!
 //! ## Example
 //! ```
