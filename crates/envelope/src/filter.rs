@@ -81,7 +81,11 @@ impl Post {
     /// few near the ends by `combine`. For [`Post::Central`], `w` is `h`
     /// itself and is not written (`w` may be empty); for [`Post::Tandem`] it
     /// has `beta`'s length.
-    pub(crate) fn apply(&self, h: &[f64], lo: usize, w: &mut [f64], beta: &mut [f64]) {
+    ///
+    /// Returns whether every `w` (for [`Post::Central`]: `h[lo..hi]`) and
+    /// `beta` is finite, checked in the same pass.
+    #[must_use]
+    pub(crate) fn apply(&self, h: &[f64], lo: usize, w: &mut [f64], beta: &mut [f64]) -> bool {
         let last = h.len() - 1;
         let n = beta.len();
         let hi = lo + n;
@@ -103,20 +107,24 @@ impl Post {
                 w[i - lo] = wi;
             }
             beta[i - lo] = bi;
+            wi.is_finite() & bi.is_finite()
         };
+        let mut ok = true;
         for i in (lo..a).chain(b..hi) {
-            edge(i, w, beta);
+            ok &= edge(i, w, beta);
         }
         if a == b {
-            return;
+            return ok;
         }
         let beta_mid = &mut beta[a - lo..b - lo];
         match *self {
             Post::Central { dx } => {
                 let two_dx = 2.0 * dx;
                 let (left, right) = (&h[a - 1..b - 1], &h[a + 1..b + 1]);
-                for ((bo, l), r) in beta_mid.iter_mut().zip(left).zip(right) {
+                let mid = &h[a..b];
+                for (((bo, l), r), m) in beta_mid.iter_mut().zip(left).zip(right).zip(mid) {
                     *bo = (r - l) / two_dx;
+                    ok &= bo.is_finite() & m.is_finite();
                 }
             }
             Post::Tandem { m, f, l_s } => {
@@ -132,6 +140,7 @@ impl Post {
                     {
                         *wo = (hp + hm) * 0.5;
                         *bo = (hp - hm) / l_s;
+                        ok &= wo.is_finite() & bo.is_finite();
                     }
                 } else {
                     let (ahead, behind) = (&h[a + m..b + m], &h[a - m..b - m]);
@@ -140,10 +149,12 @@ impl Post {
                     {
                         *wo = (hp + hm) * 0.5;
                         *bo = (hp - hm) / l_s;
+                        ok &= wo.is_finite() & bo.is_finite();
                     }
                 }
             }
         }
+        ok
     }
 }
 
@@ -281,7 +292,10 @@ impl Envelope {
         }
         check_input(&z)?;
         let mut beta = vec![0.0; z.len()];
-        self.post.apply(&z, 0, &mut [], &mut beta);
+        if !self.post.apply(&z, 0, &mut [], &mut beta) {
+            crate::error::check_output("w", &z)?;
+            crate::error::check_output("beta", &beta)?;
+        }
         Ok(Filtered { w: z, beta })
     }
 
@@ -312,19 +326,24 @@ impl Envelope {
                 got: beta.len(),
             });
         }
-        match self.post {
+        // The post-processing checks what it writes in the same pass; the
+        // slow scans only run to name the first bad value.
+        let ok = match self.post {
             Post::Central { .. } => {
                 self.dilate_into(z, w);
-                self.post.apply(w, 0, &mut [], beta);
+                self.post.apply(w, 0, &mut [], beta)
             }
             Post::Tandem { .. } => {
                 let mut h = vec![0.0; z.len()];
                 self.dilate_into(z, &mut h);
-                self.post.apply(&h, 0, w, beta);
+                self.post.apply(&h, 0, w, beta)
             }
+        };
+        if !ok {
+            crate::error::check_output("w", w)?;
+            crate::error::check_output("beta", beta)?;
         }
-        crate::error::check_output("w", w)?;
-        crate::error::check_output("beta", beta)
+        Ok(())
     }
 
     /// `h = z` dilated by the kernel (a copy for SCP).

@@ -92,17 +92,22 @@ impl Envelope {
         check_lengths(z.len(), w.len(), beta.len())?;
         let halo = self.halo();
         let n = z.len();
-        w.par_chunks_mut(block)
+        let ok = w
+            .par_chunks_mut(block)
             .zip(beta.par_chunks_mut(block))
             .enumerate()
-            .for_each(|(b, (wb, bb))| {
+            .map(|(b, (wb, bb))| {
                 let start = b * block;
                 let lo = start.saturating_sub(halo);
                 let hi = (start + wb.len() + halo).min(n);
-                self.span_unchecked(&z[lo..hi], start - lo, wb, bb);
-            });
-        crate::error::check_output("w", w)?;
-        crate::error::check_output("beta", beta)
+                self.span_unchecked(&z[lo..hi], start - lo, wb, bb)
+            })
+            .reduce(|| true, |a, b| a & b);
+        if !ok {
+            crate::error::check_output("w", w)?;
+            crate::error::check_output("beta", beta)?;
+        }
+        Ok(())
     }
 
     /// Filters part of a longer profile: `z` is a window of it, treated as a
@@ -151,19 +156,22 @@ impl Envelope {
                 got: w.len(),
             });
         }
-        self.span_unchecked(z, lo, w, beta);
-        crate::error::check_output("w", w)?;
-        crate::error::check_output("beta", beta)
+        if !self.span_unchecked(z, lo, w, beta) {
+            crate::error::check_output("w", w)?;
+            crate::error::check_output("beta", beta)?;
+        }
+        Ok(())
     }
 
-    /// [`Envelope::apply_span`] on checked input.
-    fn span_unchecked(&self, z: &[f64], lo: usize, w: &mut [f64], beta: &mut [f64]) {
+    /// [`Envelope::apply_span`] on checked input; whether all of `w` and
+    /// `beta` is finite.
+    fn span_unchecked(&self, z: &[f64], lo: usize, w: &mut [f64], beta: &mut [f64]) -> bool {
         let mut h = vec![0.0; z.len()];
         self.dilate_into(z, &mut h);
         if let crate::filter::Post::Central { .. } = self.post {
             w.copy_from_slice(&h[lo..lo + w.len()]);
         }
-        self.post.apply(&h, lo, w, beta);
+        self.post.apply(&h, lo, w, beta)
     }
 }
 

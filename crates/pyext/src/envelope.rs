@@ -13,14 +13,13 @@ use crate::error::{EnvelopeError, bad_input};
 type F64Array<'py> = Bound<'py, PyArray1<f64>>;
 
 /// Runs `env` on a copy of `z` with the GIL released, interruptible
-/// (see `crate::array`); an overflowed result is an error.
+/// (see `crate::array`); an overflowed result is an error (the library's
+/// `Error::Overflow`, checked in its output pass: no further pass here).
 fn run(py: Python<'_>, env: &Envelope, z: &Bound<'_, PyAny>) -> PyResult<Filtered> {
     let data = crate::array::floats(z, "z")?.into_vec();
     let env = env.clone();
     let out = crate::array::compute(py, data.len(), move || env.apply_vec(data))?
         .map_err(EnvelopeError)?;
-    crate::array::finite("w", &out.w)?;
-    crate::array::finite("beta", &out.beta)?;
     Ok(out)
 }
 
