@@ -249,6 +249,16 @@ pub const MAX_FS: f64 = 1e7;
 
 /// The sections realising `weighting` at `fs`, gain folded into the first.
 pub(crate) fn design(weighting: Weighting, fs: f64) -> Result<Vec<Section>> {
+    design_stages(weighting, fs, false)
+}
+
+/// The sections realising `weighting` at `fs` (`band_only`: its band-limiting
+/// stages `H_h·H_l` alone, gain 1), gain folded into the first.
+pub(crate) fn design_stages(
+    weighting: Weighting,
+    fs: f64,
+    band_only: bool,
+) -> Result<Vec<Section>> {
     if !(fs.is_finite() && fs > 0.0) {
         return Err(Error::InvalidParameter {
             name: "fs",
@@ -275,7 +285,11 @@ pub(crate) fn design(weighting: Weighting, fs: f64) -> Result<Vec<Section>> {
     }
     let (lo, hi) = (weighting.band_low_edge(), fs / 10.0);
     let mut out = Vec::new();
-    for s in weighting.sections() {
+    let mut stages = weighting.sections();
+    if band_only {
+        stages.truncate(2);
+    }
+    for s in stages {
         match matched_fit(&s, fs, lo, hi) {
             Some(pair) => out.extend(pair),
             None => {
@@ -288,9 +302,20 @@ pub(crate) fn design(weighting: Weighting, fs: f64) -> Result<Vec<Section>> {
             }
         }
     }
-    let k = weighting.params().k;
-    out[0].b = out[0].b.map(|v| v * k);
-    let (mag, phase) = deviation(weighting, fs, &out, lo, hi, CHECK_POINTS);
+    let (mag, phase) = if band_only {
+        deviation_from(
+            |f| weighting.band_limiting_response(f),
+            fs,
+            &out,
+            lo,
+            hi,
+            CHECK_POINTS,
+        )
+    } else {
+        let k = weighting.params().k;
+        out[0].b = out[0].b.map(|v| v * k);
+        deviation(weighting, fs, &out, lo, hi, CHECK_POINTS)
+    };
     if mag > MAGNITUDE_TOLERANCE || phase > PHASE_TOLERANCE_DEG {
         return Err(Error::DesignInaccurate {
             weighting: weighting.name(),
@@ -312,13 +337,25 @@ pub fn deviation(
     hi: f64,
     n: usize,
 ) -> (f64, f64) {
+    deviation_from(|f| weighting.response(f), fs, sections, lo, hi, n)
+}
+
+/// [`deviation`] from any analog response `target(f)`.
+fn deviation_from(
+    target: impl Fn(f64) -> Complex<f64>,
+    fs: f64,
+    sections: &[Section],
+    lo: f64,
+    hi: f64,
+    n: usize,
+) -> (f64, f64) {
     let mut worst = (0.0f64, 0.0f64);
     for f in log_grid(lo, hi, n) {
         let theta = 2.0 * PI * f / fs;
         let d = sections
             .iter()
             .fold(Complex::new(1.0, 0.0), |h, s| h * s.response(theta));
-        let r = d / weighting.response(f);
+        let r = d / target(f);
         worst.0 = worst.0.max((r.norm() - 1.0).abs());
         worst.1 = worst.1.max(r.arg().to_degrees().abs());
     }

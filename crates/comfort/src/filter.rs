@@ -1,7 +1,8 @@
 //! A weighting filter with carried state: streaming equals whole-array.
 
-use crate::design::{Section, design};
+use crate::design::{Section, design, design_stages};
 use crate::error::Result;
+use crate::pipe::{self, DEPTH, IDENTITY, Lanes};
 use crate::weighting::Weighting;
 use nalgebra::Complex;
 use std::f64::consts::PI;
@@ -27,11 +28,8 @@ pub struct Filter {
     state: Vec<[f64; 2]>,
 }
 
-/// A section that passes its input through (`y = x`, exactly).
-const IDENTITY: Section = Section {
-    b: [1.0, 0.0, 0.0],
-    a: [1.0, 0.0, 0.0],
-};
+/// Samples per call of the pipeline in [`Filter::apply_in_place`].
+const CHUNK: usize = 4096;
 
 /// Four sections in series over `x`, in place, state in registers. An
 /// identity section computes `1·v + 0` and `0·v − 0·y + 0`: `v` exactly.
@@ -55,14 +53,31 @@ impl Filter {
     /// Designs the sections of `weighting` for `fs` Hz (see [`crate::design`]);
     /// the state starts at rest.
     pub fn new(weighting: Weighting, fs: f64) -> Result<Self> {
-        let sections = design(weighting, fs)?;
+        Ok(Self::at_rest(weighting, fs, design(weighting, fs)?))
+    }
+
+    /// A filter of `sections` at rest.
+    fn at_rest(weighting: Weighting, fs: f64, sections: Vec<Section>) -> Self {
         let state = vec![[0.0; 2]; sections.len()];
-        Ok(Self {
+        Self {
             weighting,
             fs,
             sections,
             state,
-        })
+        }
+    }
+
+    /// The band-limiting stages `H_h·H_l` of `weighting` alone at `fs` Hz
+    /// (ISO 8041-1 5.6.6 and the band-limiting rows of its Tables 7–9),
+    /// realised as [`Filter::new`] realises the weighting and held to the same
+    /// tolerance against [`Weighting::band_limiting_response`];
+    /// [`Filter::weighting`] is then the weighting it belongs to.
+    pub fn band_limiting(weighting: Weighting, fs: f64) -> Result<Self> {
+        Ok(Self::at_rest(
+            weighting,
+            fs,
+            design_stages(weighting, fs, true)?,
+        ))
     }
 
     /// The weighting.
@@ -103,19 +118,48 @@ impl Filter {
     pub fn step(&mut self, x: f64) -> f64 {
         let mut v = x;
         for (s, z) in self.sections.iter().zip(self.state.iter_mut()) {
-            let y = s.b[0] * v + z[0];
-            z[0] = s.b[1] * v - s.a[1] * y + z[1];
-            z[1] = s.b[2] * v - s.a[2] * y;
-            v = y;
+            v = pipe::section(s, z, v);
         }
         v
     }
 
+    /// The sections and state as a pipeline, if they fit one.
+    pub(crate) fn lanes(&self) -> Option<Lanes> {
+        (self.sections.len() <= DEPTH).then(|| Lanes::new(&self.sections, &self.state))
+    }
+
+    /// Takes the state back from a pipeline made by [`Filter::lanes`].
+    pub(crate) fn store(&mut self, lanes: &Lanes) {
+        lanes.store(&mut self.state);
+    }
+
     /// Weights `x` in place, carrying the state: the same arithmetic as
-    /// [`Filter::step`] sample by sample (bit for bit), computed four sections
-    /// at a time over blocks of samples so that the sections' recurrences run
-    /// side by side instead of one after the other.
+    /// [`Filter::step`] sample by sample (bit for bit), computed as a skewed
+    /// pipeline (section `k` on sample `t − k` at step `t`, four sections to a
+    /// vector where the CPU has AVX) so that the sections' recurrences
+    /// run side by side instead of one after the other.
     pub fn apply_in_place(&mut self, x: &mut [f64]) {
+        let Some(lanes) = self.lanes() else {
+            return self.cascade(x);
+        };
+        let mut lanes = [lanes];
+        let mut buf = [0.0; CHUNK];
+        for chunk in x.chunks_mut(CHUNK) {
+            let input = &mut buf[..chunk.len()];
+            input.copy_from_slice(chunk);
+            let mut out = chunk.iter_mut();
+            pipe::run(&mut lanes, input, |[y]| {
+                if let Some(o) = out.next() {
+                    *o = y;
+                }
+            });
+        }
+        self.store(&lanes[0]);
+    }
+
+    /// [`Filter::apply_in_place`] four sections at a time, one sample after
+    /// the other (the path of a filter longer than the pipeline).
+    pub(crate) fn cascade(&mut self, x: &mut [f64]) {
         for (secs, states) in self.sections.chunks(4).zip(self.state.chunks_mut(4)) {
             let mut c = [IDENTITY; 4];
             let mut z = [[0.0; 2]; 4];

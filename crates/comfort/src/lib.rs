@@ -35,6 +35,7 @@ pub mod design;
 mod error;
 mod filter;
 mod metrics;
+mod pipe;
 mod weighting;
 
 pub use design::Section;

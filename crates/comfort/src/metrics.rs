@@ -2,6 +2,7 @@
 
 use crate::error::{Error, Result};
 use crate::filter::Filter;
+use crate::pipe;
 use crate::weighting::Weighting;
 
 /// Default integration time of the running r.m.s., s (ISO 2631-1 6.3.1).
@@ -28,16 +29,47 @@ pub struct Metrics {
     fs: f64,
     tau: f64,
     n: u64,
+    window: Vec<f64>,
+    acc: Acc,
+}
+
+/// The running sums of [`Metrics`] (kept apart from the window so that a
+/// loop holds them in registers).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Acc {
     sum2: f64,
     sum4: f64,
     peak: f64,
-    window: Vec<f64>,
     pos: usize,
     win_sum: f64,
     exp_decay: f64,
+    exp_gain: f64,
     exp_state: f64,
     max_win_sum: f64,
     mtvv_exponential: f64,
+}
+
+impl Acc {
+    /// Adds one weighted sample; `window` is the squares of the last
+    /// `window.len()` samples.
+    #[inline(always)]
+    pub(crate) fn add(&mut self, a: f64, window: &mut [f64]) {
+        let a2 = a * a;
+        self.sum2 += a2;
+        self.sum4 += a2 * a2;
+        self.peak = self.peak.max(a.abs());
+        self.win_sum += a2 - window[self.pos];
+        window[self.pos] = a2;
+        self.pos += 1;
+        if self.pos == window.len() {
+            // Re-sum once per window: the running sum never drifts.
+            self.pos = 0;
+            self.win_sum = window.iter().sum();
+        }
+        self.max_win_sum = self.max_win_sum.max(self.win_sum);
+        self.exp_state = self.exp_decay * self.exp_state + self.exp_gain * a2;
+        self.mtvv_exponential = self.mtvv_exponential.max(self.exp_state);
+    }
 }
 
 impl Metrics {
@@ -58,44 +90,33 @@ impl Metrics {
             });
         }
         let len = (tau * fs).round() as usize;
+        let exp_decay = (-1.0 / (tau * fs)).exp();
         Ok(Self {
             fs,
             tau,
             n: 0,
-            sum2: 0.0,
-            sum4: 0.0,
-            peak: 0.0,
             window: vec![0.0; len],
-            pos: 0,
-            win_sum: 0.0,
-            exp_decay: (-1.0 / (tau * fs)).exp(),
-            exp_state: 0.0,
-            max_win_sum: 0.0,
-            mtvv_exponential: 0.0,
+            acc: Acc {
+                sum2: 0.0,
+                sum4: 0.0,
+                peak: 0.0,
+                pos: 0,
+                win_sum: 0.0,
+                exp_decay,
+                exp_gain: 1.0 - exp_decay,
+                exp_state: 0.0,
+                max_win_sum: 0.0,
+                mtvv_exponential: 0.0,
+            },
         })
     }
 
     /// Adds one weighted sample; returns the linear running r.m.s. at it.
     #[inline]
     pub fn push(&mut self, a: f64) -> f64 {
-        let a2 = a * a;
         self.n += 1;
-        self.sum2 += a2;
-        self.sum4 += a2 * a2;
-        self.peak = self.peak.max(a.abs());
-        self.win_sum += a2 - self.window[self.pos];
-        self.window[self.pos] = a2;
-        self.pos += 1;
-        if self.pos == self.window.len() {
-            // Re-sum once per window: the running sum never drifts.
-            self.pos = 0;
-            self.win_sum = self.window.iter().sum();
-        }
-        self.max_win_sum = self.max_win_sum.max(self.win_sum);
-        let lin = (self.win_sum.max(0.0) / self.window.len() as f64).sqrt();
-        self.exp_state = self.exp_decay * self.exp_state + (1.0 - self.exp_decay) * a2;
-        self.mtvv_exponential = self.mtvv_exponential.max(self.exp_state);
-        lin
+        self.acc.add(a, &mut self.window);
+        (self.acc.win_sum.max(0.0) / self.window.len() as f64).sqrt()
     }
 
     /// Adds weighted samples: the arithmetic of [`Metrics::push`] sample by
@@ -103,47 +124,18 @@ impl Metrics {
     /// value (the maximum of the window sum is kept instead of the maximum of
     /// its square root: both monotonic, the same MTVV).
     pub fn push_block(&mut self, a: &[f64]) {
-        let len = self.window.len();
-        let (mut sum2, mut sum4, mut peak) = (self.sum2, self.sum4, self.peak);
-        let (mut win_sum, mut exp) = (self.win_sum, self.exp_state);
-        let (mut max_win, mut max_exp) = (self.max_win_sum, self.mtvv_exponential);
-        let (d, c) = (self.exp_decay, 1.0 - self.exp_decay);
-        let mut pos = self.pos;
-        let mut rest = a;
-        while !rest.is_empty() {
-            let take = (len - pos).min(rest.len());
-            let (now, later) = rest.split_at(take);
-            let ends = pos + take == len;
-            for (i, (&v, slot)) in now
-                .iter()
-                .zip(&mut self.window[pos..pos + take])
-                .enumerate()
-            {
-                let a2 = v * v;
-                sum2 += a2;
-                sum4 += a2 * a2;
-                peak = peak.max(v.abs());
-                win_sum += a2 - *slot;
-                *slot = a2;
-                // The window's last sample is judged after its re-sum, as in `push`.
-                if !(ends && i + 1 == take) {
-                    max_win = max_win.max(win_sum);
-                }
-                exp = d * exp + c * a2;
-                max_exp = max_exp.max(exp);
-            }
-            pos += take;
-            rest = later;
-            if ends {
-                pos = 0;
-                win_sum = self.window.iter().sum();
-                max_win = max_win.max(win_sum);
-            }
-        }
+        let mut acc = self.acc;
+        let window = &mut self.window[..];
+        a.iter().for_each(|&v| acc.add(v, window));
+        self.acc = acc;
         self.n += a.len() as u64;
-        (self.sum2, self.sum4, self.peak) = (sum2, sum4, peak);
-        (self.win_sum, self.exp_state, self.pos) = (win_sum, exp, pos);
-        (self.max_win_sum, self.mtvv_exponential) = (max_win, max_exp);
+    }
+
+    /// The running sums and the window, for a loop that adds `count`
+    /// samples through [`Acc::add`] and puts the sums back.
+    pub(crate) fn parts(&mut self, count: usize) -> (&mut Acc, &mut [f64]) {
+        self.n += count as u64;
+        (&mut self.acc, &mut self.window)
     }
 
     /// Samples seen.
@@ -158,7 +150,7 @@ impl Metrics {
 
     /// The sum of squares `Σ a²` so far.
     pub fn sum_squares(&self) -> f64 {
-        self.sum2
+        self.acc.sum2
     }
 
     /// Weighted r.m.s. `a_w`, VDV, MTVV (linear, exponential) and peak so far;
@@ -173,17 +165,18 @@ impl Metrics {
                 fs: self.fs,
             });
         }
-        let a_w = (self.sum2 / self.n as f64).sqrt();
-        let vdv = (self.sum4 / self.fs).powf(0.25);
+        let acc = &self.acc;
+        let a_w = (acc.sum2 / self.n as f64).sqrt();
+        let vdv = (acc.sum4 / self.fs).powf(0.25);
         let ratio = |v: f64| (a_w > 0.0).then(|| v / a_w);
-        let mtvv_linear = (self.max_win_sum.max(0.0) / self.window.len() as f64).sqrt();
+        let mtvv_linear = (acc.max_win_sum.max(0.0) / self.window.len() as f64).sqrt();
         Ok(Summary {
             a_w,
             vdv,
             mtvv_linear,
-            mtvv_exponential: self.mtvv_exponential.sqrt(),
-            peak: self.peak,
-            crest_factor: ratio(self.peak),
+            mtvv_exponential: acc.mtvv_exponential.sqrt(),
+            peak: acc.peak,
+            crest_factor: ratio(acc.peak),
             mtvv_ratio: ratio(mtvv_linear),
             vdv_ratio: ratio(vdv / duration.powf(0.25)),
             duration,
@@ -453,6 +446,20 @@ impl Comfort {
     /// index in the whole stream (nothing of the chunk is added then).
     pub fn push(&mut self, x: &[f64]) -> Result<()> {
         check_finite(x, self.metrics.len())?;
+        if let (Some(w), Some(f)) = (self.filter.lanes(), self.sickness.lanes()) {
+            // One pass: both weightings as one pipeline, the metrics on its outputs.
+            let mut lanes = [w, f];
+            let (acc, window) = self.metrics.parts(x.len());
+            let (mut a, mut sickness) = (*acc, self.sickness_sum);
+            pipe::run(&mut lanes, x, |[w, f]| {
+                a.add(w, window);
+                sickness += f * f;
+            });
+            (*acc, self.sickness_sum) = (a, sickness);
+            self.filter.store(&lanes[0]);
+            self.sickness.store(&lanes[1]);
+            return Ok(());
+        }
         let mut w = [0.0; BLOCK];
         let mut f = [0.0; BLOCK];
         for chunk in x.chunks(BLOCK) {

@@ -235,6 +235,19 @@ impl Weighting {
     }
 }
 
+impl Weighting {
+    /// The analog response of the weighting's band-limiting stages alone,
+    /// `H_h(p)·H_l(p)` (ISO 8041-1 5.6.6 grades it as a response of its own;
+    /// no `K`), at `f` Hz.
+    pub fn band_limiting_response(self, f: f64) -> Complex<f64> {
+        let p = Complex::new(0.0, w(f));
+        self.sections()
+            .iter()
+            .take(2)
+            .fold(Complex::new(1.0, 0.0), |h, s| h * s.response(p))
+    }
+}
+
 impl std::fmt::Display for Weighting {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())

@@ -1,0 +1,84 @@
+//! Time of `comfort` (Wk + Wf, every metric) per sample, and of its parts,
+//! on 10^7 samples at 1 kHz (the signal of benches/comfort_scipy.py).
+//!
+//! `cargo run --release -p envsim-comfort --example comfort_speed [-- N [once]]`
+//! (`once`: one `comfort` call and nothing else, for
+//! `valgrind --tool=callgrind`: instructions per sample).
+
+use envsim_comfort::{Comfort, Filter, Metrics, Weighting};
+use std::time::Instant;
+
+fn best<T>(mut f: impl FnMut() -> T) -> (f64, T) {
+    let mut out = None;
+    let mut t = f64::INFINITY;
+    for _ in 0..5 {
+        let s = Instant::now();
+        let r = f();
+        t = t.min(s.elapsed().as_secs_f64());
+        out = Some(r);
+    }
+    (t, out.unwrap_or_else(|| unreachable!()))
+}
+
+fn main() {
+    let n: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(10_000_000);
+    let fs = 1000.0;
+    // A deterministic pseudo-noise plus a 4 Hz sine.
+    let mut s = 1u64;
+    let x: Vec<f64> = (0..n)
+        .map(|i| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let u = (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+            0.5 * (2.0 * std::f64::consts::PI * 4.0 * i as f64 / fs).sin() + 0.6 * u
+        })
+        .collect();
+    let per = |t: f64| t * 1e9 / n as f64;
+    if std::env::args().nth(2).as_deref() == Some("once") {
+        let mut c = Comfort::new(Weighting::Wk, fs, 1.0).unwrap();
+        c.push(&x).unwrap();
+        println!("a_w {:?}", c.finish().unwrap().summary.a_w);
+        return;
+    }
+    let (t, r) = best(|| {
+        let mut c = Comfort::new(Weighting::Wk, fs, 1.0).unwrap();
+        c.push(&x).unwrap();
+        c.finish().unwrap()
+    });
+    println!(
+        "comfort (Wk + Wf, all metrics): {:8.2} ms  {:6.2} ns/sample",
+        t * 1e3,
+        per(t)
+    );
+    for w in [Weighting::Wk, Weighting::Wf] {
+        let (t, _) = best(|| {
+            let mut y = x.clone();
+            Filter::new(w, fs).unwrap().apply_in_place(&mut y);
+            y
+        });
+        let k = Filter::new(w, fs).unwrap().sections().len();
+        println!(
+            "filter {w} ({k} sections):        {:8.2} ms  {:6.2} ns/sample",
+            t * 1e3,
+            per(t)
+        );
+    }
+    let (t, _) = best(|| {
+        let mut m = Metrics::new(fs, 1.0).unwrap();
+        m.push_block(&x);
+        m.summary().unwrap()
+    });
+    println!(
+        "metrics only:                   {:8.2} ms  {:6.2} ns/sample",
+        t * 1e3,
+        per(t)
+    );
+    println!(
+        "a_w {:?} vdv {:?} mtvv {:?} msdv {:?}",
+        r.summary.a_w, r.summary.vdv, r.summary.mtvv_linear, r.msdv
+    );
+}

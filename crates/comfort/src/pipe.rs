@@ -1,0 +1,329 @@
+//! The sections of one or two filters run as a skewed pipeline, so that their
+//! recurrences run side by side instead of one after the other.
+//!
+//! A cascade of sections is latency-bound: each section's state update waits
+//! for its own previous update (about a dozen cycles), and a section waits for
+//! the one before it. Skewed, section `k` works on sample `t − k` at step `t`:
+//! every section is then independent within a step, so the eight sections of
+//! a filter (padded with exact identities) go four to a 256-bit vector and
+//! each step is a handful of vector operations; a second filter (Wf for MSDV)
+//! runs in the same loop, and so do the metrics, on the outputs as they leave.
+//!
+//! Every section computes exactly what [`crate::Filter::step`] does, in the
+//! same order (`y = b0·u + z0`, `z0 = b1·u − a1·y + z1`, `z1 = b2·u − a2·y`,
+//! no fused multiply-add), so the result is the per-sample result bit for
+//! bit, whichever path runs: the vector kernel (x86-64 with AVX, detected at
+//! run time) or the portable one. The pipeline is filled and drained inside
+//! every call, so the state between calls is the plain per-section state.
+
+use crate::design::Section;
+
+/// Sections per vector.
+const WIDTH: usize = 4;
+/// Vectors per filter.
+const GROUPS: usize = 2;
+/// Sections of a filter in the pipeline (more take the cascade path).
+pub(crate) const DEPTH: usize = WIDTH * GROUPS;
+
+/// A section that passes its input through (`y = 1·u + 0`, exactly `u`; its
+/// state stays zero).
+pub(crate) const IDENTITY: Section = Section {
+    b: [1.0, 0.0, 0.0],
+    a: [1.0, 0.0, 0.0],
+};
+
+/// One section step, transposed direct form II (as `sosfilt`).
+#[inline(always)]
+pub(crate) fn section(c: &Section, z: &mut [f64; 2], u: f64) -> f64 {
+    let y = c.b[0] * u + z[0];
+    z[0] = c.b[1] * u - c.a[1] * y + z[1];
+    z[1] = c.b[2] * u - c.a[2] * y;
+    y
+}
+
+/// A filter's sections padded with identities to [`DEPTH`], and their state.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Lanes {
+    c: [Section; DEPTH],
+    z: [[f64; 2]; DEPTH],
+}
+
+impl Lanes {
+    /// The pipeline of `sections` (at most [`DEPTH`]) with state `state`.
+    pub(crate) fn new(sections: &[Section], state: &[[f64; 2]]) -> Self {
+        let mut l = Lanes {
+            c: [IDENTITY; DEPTH],
+            z: [[0.0; 2]; DEPTH],
+        };
+        l.c[..sections.len()].copy_from_slice(sections);
+        l.z[..state.len()].copy_from_slice(state);
+        l
+    }
+
+    /// Writes the real sections' state back.
+    pub(crate) fn store(&self, state: &mut [[f64; 2]]) {
+        let n = state.len();
+        state.copy_from_slice(&self.z[..n]);
+    }
+
+    /// One sample through every section, in order.
+    #[inline(always)]
+    fn step(&mut self, mut u: f64) -> f64 {
+        for (c, z) in self.c.iter().zip(self.z.iter_mut()) {
+            u = section(c, z, u);
+        }
+        u
+    }
+}
+
+/// Runs `x` through the `P` filters of `lanes` (each from its own state,
+/// which it leaves updated), handing `sink` the `P` outputs of each sample in
+/// sample order.
+pub(crate) fn run<const P: usize>(
+    lanes: &mut [Lanes; P],
+    x: &[f64],
+    mut sink: impl FnMut([f64; P]),
+) {
+    let n = x.len();
+    if n < DEPTH {
+        for &v in x {
+            sink(std::array::from_fn(|p| lanes[p].step(v)));
+        }
+        return;
+    }
+    // Fill: steps 0..DEPTH-1 on a copy of the first samples. After it,
+    // head[i] has been through the sections before DEPTH-1-i.
+    let mut y = [[0.0; DEPTH]; P];
+    for (l, y) in lanes.iter_mut().zip(y.iter_mut()) {
+        let mut head = [0.0; DEPTH];
+        head[..DEPTH - 1].copy_from_slice(&x[..DEPTH - 1]);
+        for t in 0..DEPTH - 1 {
+            for k in 0..=t {
+                head[t - k] = section(&l.c[k], &mut l.z[k], head[t - k]);
+            }
+        }
+        // The value waiting at section m+1 is "section m's last output".
+        for m in 0..DEPTH - 1 {
+            y[m] = head[DEPTH - 2 - m];
+        }
+    }
+    steady(lanes, &mut y, &x[DEPTH - 1..], &mut sink);
+    // Drain: y[m] is section m's output for sample n-1-m; tail[i] is sample
+    // n-DEPTH+1+i.
+    let mut tail = [[0.0; DEPTH]; P];
+    for ((l, y), tail) in lanes.iter_mut().zip(&y).zip(tail.iter_mut()) {
+        for m in 0..DEPTH - 1 {
+            tail[DEPTH - 2 - m] = y[m];
+        }
+        for s in 0..DEPTH - 1 {
+            for k in s + 1..DEPTH {
+                let i = s + DEPTH - 1 - k;
+                tail[i] = section(&l.c[k], &mut l.z[k], tail[i]);
+            }
+        }
+    }
+    (0..DEPTH - 1).for_each(|i| sink(std::array::from_fn(|p| tail[p][i])));
+}
+
+/// The steady steps: one per sample of `x`, every section busy. `y` holds
+/// each section's last output (in, and out).
+#[allow(unsafe_code)]
+fn steady<const P: usize>(
+    lanes: &mut [Lanes; P],
+    y: &mut [[f64; DEPTH]; P],
+    x: &[f64],
+    sink: &mut impl FnMut([f64; P]),
+) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU has AVX (checked on the line above), the one
+        // requirement of a `#[target_feature(enable = "avx")]` function.
+        unsafe { avx::steady(lanes, y, x, sink) };
+        return;
+    }
+    portable(lanes, y, x, sink);
+}
+
+/// [`steady`] in plain scalar code (also the reference of the vector kernel).
+pub(crate) fn portable<const P: usize>(
+    lanes: &mut [Lanes; P],
+    y: &mut [[f64; DEPTH]; P],
+    x: &[f64],
+    sink: &mut impl FnMut([f64; P]),
+) {
+    for &v in x {
+        let out = std::array::from_fn(|p| {
+            let (l, y) = (&mut lanes[p], &mut y[p]);
+            // Every section takes the previous step's output of the one before.
+            let mut u = v;
+            for ((c, z), y) in l.c.iter().zip(l.z.iter_mut()).zip(y.iter_mut()) {
+                let next = *y;
+                *y = section(c, z, u);
+                u = next;
+            }
+            y[DEPTH - 1]
+        });
+        sink(out);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    use super::{DEPTH, GROUPS, Lanes, WIDTH};
+    use std::arch::x86_64::*;
+
+    /// Lanes 0..4 of a vector.
+    #[target_feature(enable = "avx")]
+    fn split(v: __m256d) -> [f64; WIDTH] {
+        let lo = _mm256_castpd256_pd128(v);
+        let hi = _mm256_extractf128_pd::<1>(v);
+        [
+            _mm_cvtsd_f64(lo),
+            _mm_cvtsd_f64(_mm_unpackhi_pd(lo, lo)),
+            _mm_cvtsd_f64(hi),
+            _mm_cvtsd_f64(_mm_unpackhi_pd(hi, hi)),
+        ]
+    }
+
+    /// A vector of `f(lane)` for lanes 0..4.
+    #[target_feature(enable = "avx")]
+    fn vector(f: impl Fn(usize) -> f64) -> __m256d {
+        _mm256_set_pd(f(3), f(2), f(1), f(0))
+    }
+
+    /// `[prev[3], cur[0], cur[1], cur[2]]`: each lane takes the output of the
+    /// lane before it (the first, of the vector before).
+    #[target_feature(enable = "avx")]
+    fn shift_in(prev: __m256d, cur: __m256d) -> __m256d {
+        let p = _mm256_permute2f128_pd::<0x21>(prev, cur);
+        _mm256_shuffle_pd::<0b0101>(p, cur)
+    }
+
+    /// [`super::portable`] four sections to a vector.
+    #[target_feature(enable = "avx")]
+    pub(super) fn steady<const P: usize>(
+        lanes: &mut [Lanes; P],
+        y: &mut [[f64; DEPTH]; P],
+        x: &[f64],
+        sink: &mut impl FnMut([f64; P]),
+    ) {
+        let zero = _mm256_setzero_pd();
+        let (mut b0, mut b1, mut b2) = (
+            [[zero; GROUPS]; P],
+            [[zero; GROUPS]; P],
+            [[zero; GROUPS]; P],
+        );
+        let (mut a1, mut a2) = ([[zero; GROUPS]; P], [[zero; GROUPS]; P]);
+        let (mut s0, mut s1, mut yv) = (
+            [[zero; GROUPS]; P],
+            [[zero; GROUPS]; P],
+            [[zero; GROUPS]; P],
+        );
+        for p in 0..P {
+            for g in 0..GROUPS {
+                let (c, z) = (&lanes[p].c[g * WIDTH..], &lanes[p].z[g * WIDTH..]);
+                b0[p][g] = vector(|l| c[l].b[0]);
+                b1[p][g] = vector(|l| c[l].b[1]);
+                b2[p][g] = vector(|l| c[l].b[2]);
+                a1[p][g] = vector(|l| c[l].a[1]);
+                a2[p][g] = vector(|l| c[l].a[2]);
+                s0[p][g] = vector(|l| z[l][0]);
+                s1[p][g] = vector(|l| z[l][1]);
+                yv[p][g] = vector(|l| y[p][g * WIDTH + l]);
+            }
+        }
+        for &v in x {
+            let xv = _mm256_set1_pd(v);
+            let mut out = [0.0; P];
+            for p in 0..P {
+                let mut prev = xv;
+                for g in 0..GROUPS {
+                    let cur = yv[p][g];
+                    let u = shift_in(prev, cur);
+                    prev = cur;
+                    let yn = _mm256_add_pd(_mm256_mul_pd(b0[p][g], u), s0[p][g]);
+                    s0[p][g] = _mm256_add_pd(
+                        _mm256_sub_pd(_mm256_mul_pd(b1[p][g], u), _mm256_mul_pd(a1[p][g], yn)),
+                        s1[p][g],
+                    );
+                    s1[p][g] =
+                        _mm256_sub_pd(_mm256_mul_pd(b2[p][g], u), _mm256_mul_pd(a2[p][g], yn));
+                    yv[p][g] = yn;
+                }
+                out[p] = split(yv[p][GROUPS - 1])[WIDTH - 1];
+            }
+            sink(out);
+        }
+        for p in 0..P {
+            for g in 0..GROUPS {
+                let (z0, z1, yl) = (split(s0[p][g]), split(s1[p][g]), split(yv[p][g]));
+                for l in 0..WIDTH {
+                    lanes[p].z[g * WIDTH + l] = [z0[l], z1[l]];
+                    y[p][g * WIDTH + l] = yl[l];
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Filter, Weighting};
+
+    fn signal(n: usize) -> Vec<f64> {
+        (0..n)
+            .map(|i| ((i * 37 % 101) as f64 - 50.0) * 0.02 + (i as f64 * 0.11).sin())
+            .collect()
+    }
+
+    #[test]
+    fn any_chunking_gives_the_per_sample_numbers_bit_for_bit() {
+        let x = signal(97);
+        for w in Weighting::ALL {
+            let mut f = Filter::new(w, 512.0).unwrap();
+            let want: Vec<f64> = x.iter().map(|&v| f.step(v)).collect();
+            let f0 = Filter::new(w, 512.0).unwrap();
+            for chunk in 1..=2 * DEPTH + 1 {
+                let mut lanes = [f0.lanes().unwrap(); 2];
+                let mut got = Vec::new();
+                for part in x.chunks(chunk) {
+                    run(&mut lanes, part, |[a, b]| {
+                        assert_eq!(a.to_bits(), b.to_bits());
+                        got.push(a);
+                    });
+                }
+                let bits = |v: &[f64]| v.iter().map(|y| y.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&got), bits(&want), "{w}, chunks of {chunk}");
+                let mut state = vec![[0.0; 2]; f0.sections().len()];
+                lanes[0].store(&mut state);
+                let mut end = f0.clone();
+                x.iter().for_each(|&v| {
+                    end.step(v);
+                });
+                let mut end_state = vec![[0.0; 2]; f0.sections().len()];
+                end.lanes().unwrap().store(&mut end_state);
+                assert_eq!(state, end_state, "{w}, chunks of {chunk}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_dispatched_kernel_equals_the_portable_one() {
+        let x = signal(500);
+        let w = Filter::new(Weighting::Wk, 1000.0).unwrap().lanes().unwrap();
+        let f = Filter::new(Weighting::Wf, 1000.0).unwrap().lanes().unwrap();
+        let y0: [[f64; DEPTH]; 2] =
+            std::array::from_fn(|p| std::array::from_fn(|m| (p * DEPTH + m) as f64 * 0.1));
+        let (mut a, mut b) = ([w, f], [w, f]);
+        let (mut ya, mut yb) = (y0, y0);
+        let (mut out_a, mut out_b) = (Vec::new(), Vec::new());
+        steady(&mut a, &mut ya, &x, &mut |o| out_a.push(o));
+        portable(&mut b, &mut yb, &x, &mut |o| out_b.push(o));
+        assert_eq!(out_a, out_b);
+        assert_eq!(ya, yb);
+        for p in 0..2 {
+            assert_eq!(a[p].z, b[p].z);
+        }
+    }
+}
