@@ -74,12 +74,15 @@ CALLS: dict[str, Callable[[Conv, pathlib.Path], Any]] = {
     "rainflow": lambda a, t: envsim.rainflow(a(SIG)),
     "damage": lambda a, t: envsim.damage(a(SIG), k=3.0, sd=100.0, nd=1e6),
     "damage_equivalent_load": lambda a, t: envsim.damage_equivalent_load(a(SIG), m=3.0, n_ref=1e6),
+    "weighting_response": lambda a, t: envsim.weighting_response("Wk", a(FREQ)),
+    "weight": lambda a, t: envsim.weight(a(SIG), 256.0),
+    "comfort": lambda a, t: envsim.comfort(a(SIG), 256.0, tau=1.0),
 }
 
-# Still on numpy's own conversion (PyArrayLike in crates/pyext/src/comfort.rs),
-# not yet on crate::array::floats: listed so that the coverage test sees them
-# and fails once they are moved (then they get a case above).
-NOT_YET = {"weighting_response", "weight", "comfort"}
+# Functions still on another conversion than crate::array::floats: listed so
+# that the coverage test sees them and fails once they are moved (then they
+# get a case above).
+NOT_YET: set[str] = set()
 
 # scipy's N-D semantics: a 2-D input is a stack of signals along `axis`.
 ALONG_AXIS = {"welch", "csd", "coherence", "periodogram"}
@@ -142,10 +145,19 @@ def test_a_scalar_or_a_2d_value_is_a_clear_error(name: str, shape: str, tmp_path
     def bad(x: np.ndarray) -> np.ndarray:
         return np.asarray(x[0]) if shape == "0-d" else np.stack([x, x])
 
-    if shape == "0-d" and name == "CrgRoad.eval":
-        # Scalars are eval's point form: a float, as for Python floats.
+    if shape == "0-d" and name in ("CrgRoad.eval", "weighting_response"):
+        # Scalars are the point form: a float (a complex), as for Python floats.
         got = CALLS[name](bad, tmp_path)
-        assert isinstance(got, float) and got == CALLS[name](lambda x: float(x[0]), tmp_path)
+        assert isinstance(got, (float, complex)) and got == CALLS[name](lambda x: float(x[0]), tmp_path)
+        return
+    if name == "weight":
+        # N-D with axis=-1 (scipy's lfilter semantics): each row on its own; 0-d refused.
+        if shape == "2-D":
+            rows = [CALLS[name](lambda x: np.stack([x, x])[i], tmp_path) for i in range(2)]
+            assert np.array_equal(CALLS[name](bad, tmp_path), np.stack(rows))
+            return
+        with pytest.raises(envsim.EnvsimError, match="x must be an array of numbers of at least one dimension"):
+            CALLS[name](bad, tmp_path)
         return
     if shape == "2-D" and name in ALONG_AXIS:
         # scipy's semantics: each row along axis=-1 on its own.

@@ -30,6 +30,7 @@ use std::time::Duration;
 
 use std::borrow::Cow;
 
+use numpy::ndarray::ArrayD;
 use numpy::{
     PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArray1, PyUntypedArray, PyUntypedArrayMethods,
 };
@@ -190,6 +191,32 @@ pub(crate) fn floats2(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<(Vec<f64>,
         f.try_readonly()?.as_array().iter().copied().collect(),
         shape,
     ))
+}
+
+/// `numpy.asarray(obj, dtype=float64)` of an N-D argument `name` (at least
+/// one dimension; a 0-d value is refused naming `name`): a Rust-owned copy
+/// in C order, whatever the input's dtype, strides or kind.
+pub(crate) fn floats_nd(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<ArrayD<f64>> {
+    let arr = match obj.cast::<PyUntypedArray>() {
+        Ok(_) => obj.clone(),
+        Err(_) => asarray(obj, name)?,
+    };
+    let shape = arr.cast::<PyUntypedArray>()?.shape().to_vec();
+    if shape.is_empty() {
+        return Err(bad_input(format!(
+            "{name} must be an array of numbers of at least one dimension, got a 0-d array (a scalar)"
+        )));
+    }
+    let values = if let Ok(f) = arr.cast::<PyArrayDyn<f64>>() {
+        f.try_readonly()?.as_array().iter().copied().collect()
+    } else if let Some(v) = cast_array(&arr) {
+        v
+    } else {
+        let conv = asarray(&arr, name)?;
+        let f = conv.cast::<PyArrayDyn<f64>>()?;
+        f.try_readonly()?.as_array().iter().copied().collect()
+    };
+    ArrayD::from_shape_vec(shape, values).map_err(|e| bad_input(e.to_string()))
 }
 
 /// Runs `f` with the GIL released; for `size` samples or more on a worker

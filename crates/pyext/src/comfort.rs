@@ -3,14 +3,11 @@
 
 use envsim::comfort::{self as cf, Field, Filter, Weighting};
 use numpy::ndarray::{ArrayD, Axis};
-use numpy::{
-    AllowTypeChange, Complex64, IntoPyArray, PyArray1, PyArray2, PyArrayDyn, PyArrayLike1,
-    PyArrayLikeDyn,
-};
+use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyArrayDyn};
 use pyo3::prelude::*;
 use pyo3::types::{PyComplex, PyDict};
 
-use crate::array::compute;
+use crate::array::{compute, floats, floats_nd};
 use crate::error::bad_input;
 
 /// An error of the comfort metrics, raised as `EnvsimError`.
@@ -37,11 +34,9 @@ fn weighting_response<'py>(
         let h = cf::weighting_response(w.name(), v).map_err(err)?;
         return Ok(PyComplex::from_doubles(py, h.re, h.im).into_any());
     }
-    let fa: PyArrayLike1<'py, f64, AllowTypeChange> = f
-        .extract()
-        .map_err(|_| bad_input("f must be a number or a 1-D array of numbers"))?;
+    let fa = floats(f, "f")?;
     let out: PyResult<Vec<Complex64>> = fa
-        .as_array()
+        .as_slice()
         .iter()
         .map(|&v| {
             cf::weighting_response(w.name(), v)
@@ -70,18 +65,15 @@ fn weighting_sos<'py>(py: Python<'py>, name: &str, fs: f64) -> PyResult<Bound<'p
 #[pyo3(signature = (x, fs, weighting = "Wk", axis = -1), text_signature = "(x, fs, weighting='Wk', axis=-1)")]
 fn weight<'py>(
     py: Python<'py>,
-    x: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    x: &Bound<'py, PyAny>,
     fs: f64,
     weighting: &str,
     axis: isize,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let w = parse(weighting)?;
     let filter = Filter::new(w, fs).map_err(err)?;
-    let a: ArrayD<f64> = x.as_array().to_owned();
+    let a: ArrayD<f64> = floats_nd(x, "x")?;
     let nd = a.ndim() as isize;
-    if nd == 0 {
-        return Err(bad_input("x must have at least one dimension"));
-    }
     if axis < -nd || axis >= nd {
         return Err(bad_input(format!(
             "axis {axis} is out of bounds for an array of {nd} dimensions"
@@ -104,7 +96,14 @@ fn weight<'py>(
         let mut a = a;
         for mut lane in a.lanes_mut(ax) {
             let mut f = filter.clone();
-            lane.iter_mut().for_each(|v| *v = f.step(*v));
+            // (the pipeline: the same numbers as `step` sample by sample)
+            if let Some(s) = lane.as_slice_mut() {
+                f.apply_in_place(s);
+            } else {
+                let mut v = lane.to_vec();
+                f.apply_in_place(&mut v);
+                lane.iter_mut().zip(v).for_each(|(o, y)| *o = y);
+            }
         }
         a
     })?;
@@ -125,13 +124,13 @@ fn weight<'py>(
 #[pyo3(signature = (x, fs, weighting = "Wk", tau = 1.0))]
 fn comfort<'py>(
     py: Python<'py>,
-    x: PyArrayLike1<'py, f64, AllowTypeChange>,
+    x: &Bound<'py, PyAny>,
     fs: f64,
     weighting: &str,
     tau: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let w = parse(weighting)?;
-    let v = crate::array::owned(&x);
+    let v = floats(x, "x")?.into_vec();
     let size = v.len();
     let r = compute(py, size, move || cf::comfort(&v, fs, w, tau))?.map_err(err)?;
     let d = PyDict::new(py);
