@@ -47,9 +47,10 @@ pub struct ForceMetrics {
     pub liftoff_fraction: f64,
     /// Band RMS over each of [`BANDS`], N.
     pub band_rms: [f64; 4],
-    /// Frequency of the tyre-mode peak, Hz.
+    /// Frequency of the tyre-mode peak, Hz (0 when the band holds no
+    /// power: [`spectral_peak`]).
     pub mode_freq: f64,
-    /// PSD level at the tyre-mode peak, N²/Hz.
+    /// PSD level at the tyre-mode peak, N²/Hz (0 with `mode_freq`).
     pub mode_level: f64,
 }
 
@@ -113,20 +114,33 @@ impl ForceMetrics {
 /// `P` at the refined frequency (the parabola through the raw residuals there,
 /// plus the trend).
 /// A peak on the band's edge bin is the bin itself.
+///
+/// A band with fewer than 3 bins is an error (the resolution `nperseg`
+/// gives is too coarse); a band of 3 or more bins of which fewer than 3 hold
+/// power has no peak, `(0, 0)`: the force did not vary there, as when the
+/// tyre is in the air through every Welch segment (such a run is out of the
+/// model's range, [`super::physics::in_range`], and no verdict reads it).
 pub fn spectral_peak(psd: &Spectrum, band: (f64, f64)) -> Result<(f64, f64), Error> {
     let f = &psd.freq;
     let p = &psd.values;
-    let idx: Vec<usize> = (0..f.len())
-        .filter(|&i| f[i] >= band.0 && f[i] <= band.1 && f[i] > 0.0 && p[i] > 0.0)
+    let in_band: Vec<usize> = (0..f.len())
+        .filter(|&i| f[i] >= band.0 && f[i] <= band.1 && f[i] > 0.0)
         .collect();
-    if idx.len() < 3 {
+    if in_band.len() < 3 {
         return Err(Error::Config {
             field: "nperseg",
             reason: format!(
-                "the force spectrum has fewer than 3 positive bins in the tyre-mode band {}-{} Hz",
+                "the force spectrum has fewer than 3 bins in the tyre-mode band {}-{} Hz",
                 band.0, band.1
             ),
         });
+    }
+    let idx: Vec<usize> = in_band.into_iter().filter(|&i| p[i] > 0.0).collect();
+    if idx.len() < 3 {
+        // The band is resolved but holds (almost) no power: the force did
+        // not vary there (a tyre in the air through every Welch segment,
+        // a run out of the model's range), so it has no mode to find.
+        return Ok((0.0, 0.0));
     }
     // Least-squares trend of ln P against ln f.
     let m = idx.len() as f64;
@@ -192,6 +206,30 @@ pub fn pct(a: f64, b: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_band_without_power_has_no_peak_and_a_band_without_bins_is_an_error() {
+        // The seed preset's fixed axle in the air over a whole 60 m road:
+        // every bin of the band is resolved and exactly zero.
+        let flat = |df: f64| Spectrum {
+            freq: (0..513).map(|i| i as f64 * df).collect(),
+            values: vec![0.0; 513],
+            n_segments: 10,
+        };
+        assert_eq!(
+            spectral_peak(&flat(2.0), MODE_SEARCH_BAND).unwrap(),
+            (0.0, 0.0)
+        );
+        let fz = vec![0.0; 2048];
+        let m = ForceMetrics::new(&fz, 0.001, 2500.0, &flat(2.0)).unwrap();
+        assert_eq!(
+            (m.mode_freq, m.mode_level, m.liftoff_fraction),
+            (0.0, 0.0, 1.0)
+        );
+        // Too coarse a resolution is still the configuration's error.
+        let e = spectral_peak(&flat(40.0), MODE_SEARCH_BAND).unwrap_err();
+        assert!(e.to_string().contains("fewer than 3 bins"), "{e}");
+    }
 
     #[test]
     fn peak_of_a_sampled_gaussian_is_refined() {

@@ -132,7 +132,8 @@ pub(super) fn drive(
 }
 
 /// `vehicle` on `(w, beta)`: each output row with the tyre deflection
-/// (rim to road, m) to `each`.
+/// (rim to road, m: the model's own, [`RingModel::tyre_deflection`]) to
+/// `each`.
 pub(super) fn drive_with(
     vehicle: &TyreParams,
     w: &[f64],
@@ -140,24 +141,55 @@ pub(super) fn drive_with(
     opts: &SimOptions,
     mut each: impl FnMut(&envsim_ringmodel::Row, f64),
 ) -> Result<(), Error> {
-    let model = RingModel::new(vehicle)?;
-    let n = model.n_masses();
-    // static deflection: the sidewall (link above the last mass) and the contact
-    let last = &vehicle.masses[n - 1];
-    let below: f64 = last.mass * vehicle.gravity;
-    let sidewall0 = if n >= 2 || vehicle.top.kind == envsim_ringmodel::TopKind::Fixed {
-        (model.static_load() - below) / last.k
-    } else {
-        0.0
-    };
-    let mut sim = Simulator::new(model, opts)?;
-    let d0 = sidewall0 + sim.model().static_compression();
+    drive_rows(vehicle, w, beta, opts, |row, d, _| each(row, d))
+}
+
+/// [`drive_with`], and for each row whether the bottoming element carries
+/// force there by the law's own rule ([`bottoming_engaged`]).
+pub(super) fn drive_rows(
+    vehicle: &TyreParams,
+    w: &[f64],
+    beta: &[f64],
+    opts: &SimOptions,
+    mut each: impl FnMut(&envsim_ringmodel::Row, f64, bool),
+) -> Result<(), Error> {
+    let form = vehicle
+        .vertical
+        .as_ref()
+        .filter(|l| l.bottoming())
+        .map(|l| l.bottoming);
+    let mut sim = Simulator::new(RingModel::new(vehicle)?, opts)?;
+    // The simulator measures the road from its first sample.
+    let w0 = w.first().copied().unwrap_or(0.0);
     for (&wi, &bi) in w.iter().zip(beta) {
         let row = sim.push(RoadSample { w: wi, beta: bi })?;
-        let rim = if n >= 2 { row.z[n - 2] } else { 0.0 };
-        each(&row, d0 + (wi - w[0]) - rim);
+        let model = sim.model();
+        let deflection = model.tyre_deflection(&row.z, wi - w0);
+        let f_btm = model.bottoming_force(&row.z, wi - w0);
+        each(&row, deflection, bottoming_engaged(form, f_btm, row.fz));
     }
     Ok(())
+}
+
+/// Whether the bottoming element of form `form` adds to the road force
+/// `fz` when its spring force is `f_btm` (N): `parallel` adds `F_btm`
+/// whenever the spring is compressed; `mf62` makes the road force
+/// `max(F_c, F_btm)`, so the element acts only once `F_btm` reaches the
+/// contact link's force `F_c`, i.e. when `fz` is `F_btm` (to rounding: `fz`
+/// is computed as `F_c + (F_btm − F_c)`). Its onset is then deeper than the
+/// spring's `R0 − RIM_RADIUS − BOTTOM_OFFST`.
+pub(super) fn bottoming_engaged(
+    form: Option<envsim_ringmodel::BottomingForm>,
+    f_btm: f64,
+    fz: f64,
+) -> bool {
+    use envsim_ringmodel::BottomingForm as F;
+    f_btm > 0.0
+        && match form {
+            Some(F::Parallel) => true,
+            Some(F::Mf62) => f_btm >= fz * (1.0 - 1e-12),
+            None => false,
+        }
 }
 
 pub(super) fn integrator(cfg: &StudyConfig) -> envsim_ringmodel::Integrator {
@@ -316,3 +348,7 @@ pub fn compute(cfg: &StudyConfig, roads: &[RoadRun], f_static: f64) -> Result<Ro
 }
 
 pub use super::robust_report::{figure, markdown, tables};
+
+#[cfg(test)]
+#[path = "physics_tests.rs"]
+mod tests;

@@ -15,7 +15,7 @@ use envsim_road::IsoClass;
 
 use super::config::StudyConfig;
 use super::metrics::ForceMetrics;
-use super::physics::{MAX_AIRBORNE, SWEEP_SPEEDS, drive, integrator};
+use super::physics::{MAX_AIRBORNE, SWEEP_SPEEDS, drive_rows, integrator};
 use super::runs::RoadRun;
 use super::{Error, engine, par};
 
@@ -50,8 +50,9 @@ pub struct TirRow {
     pub metrics: ForceMetrics,
     /// Largest tyre deflection (rim to road), m.
     pub max_deflection: f64,
-    /// Fraction of the samples with the deflection past the bottoming onset
-    /// (0 without bottoming).
+    /// Fraction of the samples in which the bottoming element adds force,
+    /// by its law ([`super::physics::bottoming_engaged`]; 0 without
+    /// bottoming).
     pub bottomed_fraction: f64,
     /// Deflection below the available one and time in the air at most
     /// [`MAX_AIRBORNE`].
@@ -137,13 +138,19 @@ pub fn compute(
     }
     let rows = par::map(&cases, |&(speed, run)| {
         let opts = SimOptions::new(cfg.dx, speed).with_integrator(integrator(cfg));
-        let (fz, defl) = drive(&vehicle, &run.w, &run.beta, &opts)?;
+        let (mut fz, mut defl, mut engaged) = (Vec::new(), Vec::new(), Vec::new());
+        drive_rows(&vehicle, &run.w, &run.beta, &opts, |row, d, on| {
+            fz.push(row.fz);
+            defl.push(d);
+            engaged.push(on);
+        })?;
         let tail = &fz[road.first..];
         let psd = engine::psd(tail, speed / cfg.dx, cfg.nperseg)?;
         let metrics = ForceMetrics::new(tail, cfg.dx / speed, f_static, &psd)?;
         let defl = &defl[road.first..];
         let max_deflection = defl.iter().copied().fold(0.0, f64::max);
-        let bottomed = bottom_onset.map_or(0, |d| defl.iter().filter(|&&x| x > d).count());
+        // Counted by the law's own rule (mf62 acts deeper than its spring's onset).
+        let bottomed = engaged[road.first..].iter().filter(|&&on| on).count();
         Ok(TirRow {
             speed,
             model: run.model,
@@ -237,10 +244,20 @@ pub fn markdown(t: Option<&TirRuns>) -> String {
     );
     let bottoming = match t.bottom_onset {
         Some(d) => format!(
-            "bottoming on: past a deflection of R0 − RIM_RADIUS − BOTTOM_OFFST = {} mm the tyre stiffens by \
-             BOTTOM_STIFF = {} N/m",
+            "bottoming on: past a deflection of R0 − RIM_RADIUS − BOTTOM_OFFST = {} mm a spring of \
+             BOTTOM_STIFF = {} N/m is compressed, and {}; the \"bottomed\" column counts the samples in which it \
+             adds force",
             n3(1e3 * d),
-            n3(t.bottom_stiff)
+            n3(t.bottom_stiff),
+            match t.vehicle.vertical.as_ref().map(|l| l.bottoming) {
+                Some(envsim_ringmodel::BottomingForm::Parallel) => {
+                    "its force adds to the tyre's (the `parallel` form)"
+                }
+                _ => {
+                    "the road force is the larger of the tyre's and the spring's (MF 6.2), so the spring acts \
+                     only once its force reaches the tyre's, deeper than that"
+                }
+            }
         ),
         None => {
             "the file defines no bottoming (no BOTTOM_STIFF), so these runs have none".to_string()

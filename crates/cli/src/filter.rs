@@ -89,7 +89,7 @@ pub struct FilterArgs {
 
 /// Runs `envsim filter`.
 pub fn run(args: FilterArgs) -> Result<()> {
-    args.road.check_span()?;
+    crate::args::grid::check_input(&args.road)?;
     // The options first (usage errors before any reading), then the grid.
     let mut spec = args.envelope.spec(args.load);
     if let Some(path) = &args.tir {
@@ -133,7 +133,6 @@ pub fn run(args: FilterArgs) -> Result<()> {
     if let Some(out) = crg_out {
         return filter_crg(&args.road.input, out, model);
     }
-    crate::args::grid::check_v(&args.road)?;
     let mut reader = ProfileReader::open(&args.road.input, &args.road.road_options())?;
     let name = reader.name().to_string();
     let env = Envelope::new(model, reader.dx()).with_context(|| name.clone())?;

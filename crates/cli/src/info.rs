@@ -366,6 +366,41 @@ fn fold_channels(channels: &[Value]) -> Vec<Value> {
     out
 }
 
+/// A string of the text listing (a key, a file's text value, a note): as
+/// written when it has no control character and at most [`MAX_PLAIN`]
+/// bytes, else through the quote rule (escaped, cut at 60 characters), so
+/// no file reaches the terminal raw.
+fn plain(s: &str) -> String {
+    if s.len() <= MAX_PLAIN && !s.chars().any(char::is_control) {
+        s.to_string()
+    } else {
+        envsim::formats::quote(s)
+    }
+}
+
+/// The longest string [`plain`] prints as written (a note is shorter).
+const MAX_PLAIN: usize = 1024;
+
+/// A value as the text listing prints it, by the rules every message
+/// follows: a number in shortest round-trip form (`{:?}`: `1e308`, not 309
+/// digits), a string by [`plain`]; an array `[a, b]` of such.
+fn scalar(v: &Value) -> String {
+    match v {
+        Value::Number(n) => match (n.as_i64(), n.as_u64(), n.as_f64()) {
+            (Some(i), _, _) => i.to_string(),
+            (_, Some(u), _) => u.to_string(),
+            (_, _, Some(f)) => format!("{f:?}"),
+            _ => n.to_string(),
+        },
+        Value::String(s) => plain(s),
+        Value::Array(a) => {
+            let items: Vec<String> = a.iter().map(scalar).collect();
+            format!("[{}]", items.join(", "))
+        }
+        other => other.to_string(),
+    }
+}
+
 fn text(v: &Value, indent: usize, out: &mut String) {
     if let Value::Object(m) = v {
         let ordered = m
@@ -383,31 +418,26 @@ fn text(v: &Value, indent: usize, out: &mut String) {
             };
             match x {
                 Value::Object(_) => {
-                    out.push_str(&format!("{:indent$}{k}:\n", ""));
+                    out.push_str(&format!("{:indent$}{}:\n", "", plain(k)));
                     text(x, indent + 2, out);
                 }
                 Value::Array(a)
                     if a.iter().all(|e| !e.is_object())
                         && (a.len() > 2 || LAST.contains(&k.as_str())) =>
                 {
-                    out.push_str(&format!("{:indent$}{k}:\n", ""));
+                    out.push_str(&format!("{:indent$}{}:\n", "", plain(k)));
                     for e in a {
-                        out.push_str(&format!(
-                            "{:indent$}  {}\n",
-                            "",
-                            e.as_str().map_or_else(|| e.to_string(), str::to_string)
-                        ));
+                        out.push_str(&format!("{:indent$}  {}\n", "", scalar(e)));
                     }
                 }
                 Value::Array(a) if a.iter().any(Value::is_object) => {
-                    out.push_str(&format!("{:indent$}{k}:\n", ""));
+                    out.push_str(&format!("{:indent$}{}:\n", "", plain(k)));
                     for (n, e) in a.iter().enumerate() {
-                        out.push_str(&format!("{:indent$}  {k} {}:\n", "", n + 1));
+                        out.push_str(&format!("{:indent$}  {} {}:\n", "", plain(k), n + 1));
                         text(e, indent + 4, out);
                     }
                 }
-                Value::String(s) => out.push_str(&format!("{:indent$}{k}: {s}\n", "")),
-                _ => out.push_str(&format!("{:indent$}{k}: {x}\n", "")),
+                _ => out.push_str(&format!("{:indent$}{}: {}\n", "", plain(k), scalar(x))),
             }
         }
     }

@@ -96,7 +96,7 @@ impl EnvelopeArg {
 
 /// Runs `envsim iri`.
 pub fn run_iri(args: IriArgs) -> Result<()> {
-    args.road.check_span()?;
+    crate::args::grid::check_input(&args.road)?;
     if let Some(l) = args.segment
         && !(l.is_finite() && l > 0.0)
     {
@@ -106,10 +106,9 @@ pub fn run_iri(args: IriArgs) -> Result<()> {
         .into());
     }
     let is_crg = args.road.input.to_ascii_lowercase().ends_with(".crg");
-    let is_rdf = args.road.input.to_ascii_lowercase().ends_with(".rdf");
-    if !is_crg && (args.track.is_some() || (args.road.v.is_some() && !is_rdf)) {
+    if !is_crg && args.track.is_some() {
         return Err(UsageError(
-            "--track applies to an OpenCRG road (.crg), --v to a .crg or .rdf road".into(),
+            "--track applies to an OpenCRG road (.crg), the grid of two paths".into(),
         )
         .into());
     }

@@ -134,14 +134,13 @@ impl SimulateArgs {
 
 /// `envsim simulate`.
 pub fn run(args: SimulateArgs) -> Result<()> {
-    args.road.check_span()?;
+    crate::args::grid::check_input(&args.road)?;
     crate::io::own_progress(args.output.as_deref()); // a bar of steps (crate::budget)
     let mut spec = args.spec();
     spec.check()?;
     if let RoadKind::Grid { .. } = spec.road {
         return grid(&args, &spec);
     }
-    crate::args::grid::check_v(&args.road)?;
     let z_name = args.road.z_col.clone().unwrap_or_else(|| "z".to_string());
     let popts = args
         .road

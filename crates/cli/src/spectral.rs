@@ -276,6 +276,7 @@ pub struct ClassifyArgs {
 
 /// Runs `envsim classify`.
 pub fn run_classify(args: ClassifyArgs) -> Result<()> {
+    crate::args::grid::check_input(&args.road)?;
     let mut reader = ProfileReader::open(&args.road.input, &args.road.road_options())?;
     let mut z = Vec::new();
     while let Some(row) = reader.next_row()? {

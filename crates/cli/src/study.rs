@@ -15,7 +15,7 @@ const STUDY_EXAMPLES: &str = "\
 Examples:
   envsim study --out out-study --reduced       # a short run of every part
   envsim study --out out-study --reduced --speed 25 --classes B,D --seeds 7
-  envsim study --out out-study --reduced --preset seed --length 120 # fixed axle
+  envsim study --out out-study --reduced --preset seed  # fixed axle
   envsim study --out out-study --reduced --threads 1     # one core, same files
   envsim study --out out-study --reduced \\
     --params examples/data/quarter-car.toml

@@ -2,7 +2,8 @@
 //! numbers (±1e308, 1e-308, NaN, ±inf) ends within a time bound in a clear
 //! outcome: exit 0 with no NaN or inf in the output, or exit 1 (data) or 2
 //! (usage) with a message; never a panic, an abort, a hang or a 300-digit
-//! number. The options are read from each command's `--help` (clap's
+//! number; a non-finite value, which no file gave, is never a data error
+//! (exit 1). The options are read from each command's `--help` (clap's
 //! command tree), subcommands recursively, so a new option or subcommand is
 //! covered without editing this file (options whose value is a path,
 //! `<OUT>`, `<FILE.tir>`, are left out); a subcommand without a base
@@ -204,6 +205,21 @@ fn run(args: &[String], dir: &Path) -> (Option<i32>, String, String) {
     (status.code(), out, err)
 }
 
+/// Whether the run gives a numeric option a non-finite value (NaN, ±inf):
+/// no file gave it, so refusing it is a usage error (exit 2), never a data
+/// error (exit 1). (Column-name options take it as a name, which a file
+/// may lack: exit 1 is right there.)
+fn user_value(args: &[String]) -> bool {
+    let numeric = |o: &str| !(o.ends_with("-col") || o == "--column");
+    args.iter().enumerate().any(|(i, a)| {
+        let (opt, v) = match a.split_once('=') {
+            Some((o, v)) => (o, v),
+            None => (a.as_str(), args.get(i + 1).map_or("", String::as_str)),
+        };
+        opt.starts_with("--") && numeric(opt) && matches!(v, "nan" | "inf" | "-inf")
+    })
+}
+
 /// Problems with one run's outcome, if any.
 fn judge(args: &[String], (code, out, err): &(Option<i32>, String, String)) -> Option<String> {
     let cmd = format!("envsim {}", args.join(" "));
@@ -225,6 +241,9 @@ fn judge(args: &[String], (code, out, err): &(Option<i32>, String, String)) -> O
                 .any(|t| matches!(t, "NaN" | "nan" | "inf" | "-inf" | "+inf" | "NaN\r"));
             bad.then(|| format!("{cmd}: exit 0 with NaN or inf in the output"))
         }
+        Some(1) if user_value(args) => Some(format!(
+            "{cmd}: exit 1 (data) for a value only the command line can give: {err}"
+        )),
         Some(1 | 2) => {
             (err.trim().is_empty()).then(|| format!("{cmd}: exit {code:?} without a message"))
         }
