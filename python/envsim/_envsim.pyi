@@ -20,6 +20,17 @@ class _TyreOptions(TypedDict, total=False):
     contact_length: str
     zeta: float
 
+class _SimulateEnvelopeOptions(TypedDict, total=False):
+    """The envelope keywords of ``simulate`` (with ``model``; a typo is a type error)."""
+
+    radius: float
+    contact_length: str
+    zeta: float
+    a_e: float
+    b_e: float
+    c_e: float
+    l_s: float
+
 class _CamOptions(TypedDict, total=False):
     """The cam keywords of ``filter_3d``."""
 
@@ -156,6 +167,8 @@ def simulate(
     dynamic_contact: bool = False,
     in_plane: bool = False,
     in_plane_options: dict[str, _Any] | None = None,
+    load: float | None = None,
+    **envelope_options: Unpack[_SimulateEnvelopeOptions],
 ) -> dict[str, npt.NDArray[np.float64]]:
     """Rigid-ring tyre response to the effective road ``w`` (m, every ``dx`` m) at
     ``speed`` (m/s), or to a raw road enveloped with ``model`` ("scp", "rwf",
@@ -166,7 +179,10 @@ def simulate(
     extra keys fx, f_axle_x, x_b, theta_b, omega, slip, r_e (x_hub with an axle
     compliance); ``in_plane_options``: slip_model ("linear"/"mf"), rolling_radius
     ("mf"/"constant"), quarter_car, axle_compliance, axle_k, axle_c (as the CLI's
-    --slip-model, --rolling-radius, --quarter-car, --axle-compliance, --axle-k, --axle-c)."""
+    --slip-model, --rolling-radius, --quarter-car, --axle-compliance, --axle-k, --axle-c).
+    ``load``: the static wheel load of a fixed-axle tyre, N (--load; also the paper
+    cam's); with ``model``, ``radius``, ``contact_length``, ``zeta``, ``a_e``, ``b_e``,
+    ``c_e``, ``l_s`` as the CLI's --radius, --contact-length, ... --l-s."""
 
 def modes(
     params: str | _os.PathLike[str] | dict[str, _Any] | None = None,

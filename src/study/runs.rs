@@ -198,6 +198,8 @@ pub fn compute(
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<StudyResults, Error> {
     cfg.validate()?;
+    // The inputs first: a missing or bad `.tir` ends the study before any run.
+    super::tir_runs::read_tir_of(cfg)?;
     let total = 5 + cfg.sine_wavelengths.len() + cfg.classes.len() * MODELS.len();
     let mut done = 0usize;
     let mut tick = |stage: String, steps: usize, done: &mut usize| {

@@ -33,7 +33,51 @@ FILE_CALLS: dict[str, Callable[[pathlib.Path], Any]] = {
     "modes(params)": lambda p: envsim.modes(p),
     "modes(tir=)": lambda p: envsim.modes(tir=p),
     "mf_fx(tir=)": lambda p: envsim.mf_fx([0.0, 0.1], 4000.0, tir=p),
+    "study(tir=)": lambda p: envsim.study(p.parent / "out", reduced=True, tir=p),
+    "study(params=)": lambda p: envsim.study(p.parent / "out", reduced=True, params=p),
 }
+
+# Parameters that name a file written, not read.
+OUTPUTS = {("write_crg", "path"), ("study", "out_dir")}
+
+
+def _file_parameters() -> set[tuple[str, str]]:
+    """(function, parameter) of every file the stub's functions read: a
+    parameter typed ``os.PathLike``, and the ``tir`` of ``**tyre`` options."""
+    import ast
+
+    stub = pathlib.Path(envsim.__file__).with_name("_envsim.pyi")
+    tree = ast.parse(stub.read_text())
+    typed_dicts = {
+        n.name: {a.target.id for a in n.body if isinstance(a, ast.AnnAssign) and isinstance(a.target, ast.Name)}
+        for n in tree.body
+        if isinstance(n, ast.ClassDef)
+    }
+    found = set()
+    for n in tree.body:
+        if not isinstance(n, ast.FunctionDef):
+            continue
+        a = n.args
+        for arg in a.posonlyargs + a.args + a.kwonlyargs:
+            if arg.annotation is not None and "PathLike" in ast.unparse(arg.annotation):
+                found.add((n.name, arg.arg))
+        if a.kwarg is not None and a.kwarg.annotation is not None:
+            unpacked = ast.unparse(a.kwarg.annotation)
+            for name, keys in typed_dicts.items():
+                if name in unpacked and "tir" in keys:
+                    found.add((n.name, "tir"))
+    return found - OUTPUTS
+
+
+def test_every_file_parameter_has_a_case() -> None:
+    """A new function or keyword taking a path gets a FILE_CALLS row."""
+    covered = set()
+    for name in FILE_CALLS:
+        fn, _, rest = name.partition("(")
+        param = rest.rstrip(")").split(",")[-1].strip().rstrip("=") if rest else "path"
+        covered.add((fn, param))
+    missing = _file_parameters() - covered
+    assert not missing, f"no FILE_CALLS case for {sorted(missing)}"
 
 
 @pytest.mark.parametrize("name", sorted(FILE_CALLS))

@@ -135,7 +135,7 @@ def test_bad_options_raise(tmp_path: Path) -> None:
         envsim.study(tmp_path, cam="round")
     with pytest.raises(envsim.EnvsimError, match="threads"):
         envsim.study(tmp_path, threads=0)
-    with pytest.raises(envsim.EnvsimError, match="no-such.tir"):
+    with pytest.raises(FileNotFoundError, match="no-such.tir"):
         envsim.study(tmp_path, reduced=True, tir=tmp_path / "no-such.tir")
     proc = run_cli("study", "--out", str(tmp_path), "--classes", "Q")
     assert proc.returncode == 2 and "class" in proc.stderr

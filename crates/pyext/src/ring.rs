@@ -124,9 +124,13 @@ fn params_from_dict(obj: &Bound<'_, PyAny>) -> PyResult<TyreParams> {
 /// follow the contact force. The CLI's `simulate` with the same options gives
 /// the same numbers (both fill one `envsim::setup::SimulationSpec`). Returns
 /// a dict of float64 arrays with the CLI's column names:
-/// `t, x, w, beta, fz, f_axle, z_<mass>, v_<mass>, a_<mass>`.
+/// `t, x, w, beta, fz, f_axle, z_<mass>, v_<mass>, a_<mass>`. `load` is the
+/// static wheel load of a fixed-axle tyre, N (`--load`; also the paper
+/// cam's load); the envelope keywords `radius`, `contact_length`, `zeta`,
+/// `a_e`, `b_e`, `c_e`, `l_s` are the CLI's `--radius`, ... `--l-s` (with
+/// `model`).
 #[pyfunction]
-#[pyo3(signature = (w, *, dx, speed, beta=None, params=None, tir=None, integrator="rk4", dt=None, model=None, slope="central", dynamic_contact=false, in_plane=false, in_plane_options=None))]
+#[pyo3(signature = (w, *, dx, speed, beta=None, params=None, tir=None, integrator="rk4", dt=None, model=None, slope="central", dynamic_contact=false, in_plane=false, in_plane_options=None, load=None, **envelope_options))]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
@@ -143,16 +147,26 @@ fn simulate<'py>(
     dynamic_contact: bool,
     in_plane: bool,
     in_plane_options: Option<Bound<'py, PyDict>>,
+    load: Option<f64>,
+    envelope_options: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let w = crate::array::floats(w, "w")?;
     let beta = beta.map(|b| crate::array::floats(b, "beta")).transpose()?;
-    let envelope = model
+    let mut envelope = model
         .map(|m| m.parse::<ModelKind>().map(EnvelopeSpec::new))
         .transpose()
         .map_err(crate::error::EnvelopeError)?;
+    // Envelope keywords without a model: the set-up refuses them by name
+    // (an effective road has no envelope), as the CLI does.
+    if envelope.is_none() && envelope_options.is_some_and(|kw| !kw.is_empty()) {
+        envelope = Some(EnvelopeSpec::default());
+    }
+    if let Some(spec) = envelope.as_mut() {
+        crate::envelope::set_options(spec, envelope_options, "simulate", &SIMULATE_ENVELOPE_KEYS)?;
+    }
     let spec = SimulationSpec {
         tyre: tyre_source(params, tir)?,
-        load: None,
+        load,
         road: if envelope.is_some() {
             RoadKind::Raw
         } else {
@@ -195,6 +209,18 @@ fn simulate<'py>(
     }
     Ok(d)
 }
+
+/// The envelope keywords of `simulate` (the CLI's envelope flags; `tir`
+/// and `load` are keywords of their own there).
+const SIMULATE_ENVELOPE_KEYS: [&str; 7] = [
+    "radius",
+    "contact_length",
+    "zeta",
+    "a_e",
+    "b_e",
+    "c_e",
+    "l_s",
+];
 
 /// An error of a set-up in the binding's keyword names.
 #[derive(Debug)]

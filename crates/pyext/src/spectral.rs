@@ -15,11 +15,6 @@ pub(crate) fn slice(a: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<f64>> {
     Ok(crate::array::floats(a, name)?.into_vec())
 }
 
-/// The real and imaginary parts, for the overflow check.
-fn re_im(v: &[sp::Complex64]) -> Vec<f64> {
-    v.iter().flat_map(|c| [c.re, c.im]).collect()
-}
-
 /// scipy's `window` argument: a name (`"hann"`), a `(name, parameter)` tuple
 /// (`("tukey", 0.25)`, `("kaiser", 8.0)`, `("gaussian", 7.0)`) or an array of
 /// coefficients (one per segment sample); `None` is `default`.
@@ -165,7 +160,6 @@ fn welch<'py>(
         })
     })?
     .map_err(SpectralError)?;
-    crate::array::finite("psd", &p.values)?;
     Ok(freq_values(py, p))
 }
 
@@ -204,7 +198,6 @@ fn csd<'py>(
         })
     })?
     .map_err(SpectralError)?;
-    crate::array::finite("pxy", &re_im(&p.values))?;
     let v = complex_array(py, &p.values);
     Ok((p.freq.into_pyarray(py), v))
 }
@@ -234,7 +227,6 @@ fn coherence<'py>(
         Welch::new(fs, &cfg)?.coherence(&xs, &ys)
     })?
     .map_err(SpectralError)?;
-    crate::array::finite("psd", &p.values)?;
     Ok(freq_values(py, p))
 }
 
@@ -265,8 +257,6 @@ fn frf_h1<'py>(
     let (xs, ys) = (slice(x, "x")?, slice(y, "y")?);
     let r = crate::array::compute(py, xs.len(), move || Welch::new(fs, &cfg)?.frf_h1(&xs, &ys))?
         .map_err(SpectralError)?;
-    crate::array::finite("h1", &re_im(&r.h1))?;
-    crate::array::finite("coherence", &r.coherence)?;
     let h = complex_array(py, &r.h1);
     Ok((r.freq.into_pyarray(py), h, r.coherence.into_pyarray(py)))
 }
@@ -302,7 +292,6 @@ fn periodogram<'py>(
         Ok::<_, sp::Error>(if return_onesided { p } else { p.two_sided(n) })
     })?
     .map_err(SpectralError)?;
-    crate::array::finite("psd", &p.values)?;
     Ok(freq_values(py, p))
 }
 

@@ -14,9 +14,12 @@ use crate::error::bad_input;
 use crate::ring::resolve_params_or;
 
 /// The study's error as a Python exception: `OSError` for a file that could
-/// not be written, `EnvsimError` (a `ValueError`) for everything else.
+/// not be written, a file error of the readers (the `.tir`) as every reader
+/// raises it (`FileNotFoundError`, ... : [`crate::error::FormatsError`]),
+/// `EnvsimError` (a `ValueError`) for everything else.
 fn to_py(e: StudyError) -> PyErr {
     match e {
+        StudyError::Formats(f) => crate::error::FormatsError(f).into(),
         StudyError::Io { .. } => PyOSError::new_err(e.to_string()),
         StudyError::Output(
             envsim::output::Error::IsInput { .. } | envsim::output::Error::InsideOutput { .. },

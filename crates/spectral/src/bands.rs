@@ -108,7 +108,9 @@ pub fn band_rms(f: &[f64], psd: &[f64], lo: f64, hi: f64) -> Result<f64, Error> 
             f_max: fmax,
         });
     }
-    Ok(integrate(f, psd, lo, hi).sqrt())
+    let rms = integrate(f, psd, lo, hi).sqrt();
+    crate::check_output("band_rms", &[rms])?;
+    Ok(rms)
 }
 
 /// One band of a fractional-octave analysis.
@@ -188,5 +190,7 @@ pub fn third_octave_bands(f: &[f64], psd: &[f64]) -> Result<Vec<Band>, Error> {
             f_max: fmax,
         });
     }
+    let ms: Vec<f64> = out.iter().map(|b| b.mean_square).collect();
+    crate::check_output("mean_square", &ms)?;
     Ok(out)
 }

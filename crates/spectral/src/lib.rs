@@ -133,6 +133,22 @@ pub enum Error {
         /// The value before it.
         previous: f64,
     },
+    /// A computed value overflowed to ±inf or NaN (finite samples too large
+    /// in magnitude, e.g. near ±1e308: their squares overflow); every
+    /// output of every function is checked ([`check_output`]).
+    #[error(
+        "{what}[{index}] overflowed to {value:?}: the input is too large in magnitude for this \
+         computation (scale it down, e.g. to kN)"
+    )]
+    Overflow {
+        /// Which output (`psd`, `pxy`, `h1`, `coherence`, `band_rms`).
+        what: &'static str,
+        /// Index of the first non-finite value (of the real and imaginary
+        /// parts in turn, for a complex output).
+        index: usize,
+        /// The value.
+        value: f64,
+    },
     /// A band with `lo >= hi` or non-finite edges.
     #[error("invalid band [{lo:?}, {hi:?}]: need finite lo < hi")]
     InvalidBand {
@@ -153,4 +169,37 @@ pub enum Error {
         /// Highest frequency available.
         f_max: f64,
     },
+}
+
+/// The one output check of this crate: every value of an output finite, else
+/// [`Error::Overflow`] naming the output and the first bad index.
+pub(crate) fn check_output(what: &'static str, values: &[f64]) -> Result<(), Error> {
+    // A branch-free pass keeps the loop vectorised; the position only on failure.
+    if values.iter().fold(true, |ok, v| ok & v.is_finite()) {
+        return Ok(());
+    }
+    let index = values.iter().position(|v| !v.is_finite()).unwrap_or(0);
+    Err(Error::Overflow {
+        what,
+        index,
+        value: values[index],
+    })
+}
+
+/// [`check_output`] of complex values, real and imaginary parts in turn
+/// (the index counts both: `2k` is the real part of value `k`).
+pub(crate) fn check_complex(what: &'static str, values: &[Complex64]) -> Result<(), Error> {
+    if values
+        .iter()
+        .fold(true, |ok, c| ok & c.re.is_finite() & c.im.is_finite())
+    {
+        return Ok(());
+    }
+    let (index, value) = values
+        .iter()
+        .flat_map(|c| [c.re, c.im])
+        .enumerate()
+        .find(|(_, v)| !v.is_finite())
+        .unwrap_or((0, f64::NAN));
+    Err(Error::Overflow { what, index, value })
 }

@@ -76,6 +76,6 @@ impl Welch {
             }
             first += count;
         }
-        Ok(self.finish_psd(acc, nseg))
+        self.finish_psd(acc, nseg)
     }
 }

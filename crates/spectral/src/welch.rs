@@ -373,7 +373,9 @@ impl Welch {
     pub fn psd(&self, x: &[f64]) -> Result<Spectrum, Error> {
         let nseg = self.check(x, "x")?;
         if self.average == Average::Median {
-            return Ok(self.psd_median(x, nseg));
+            let s = self.psd_median(x, nseg);
+            crate::check_output("psd", &s.values)?;
+            return Ok(s);
         }
         let mut ws = self.workspace();
         let mut acc = vec![0.0; self.n_freqs()];
@@ -383,19 +385,22 @@ impl Welch {
             self.transform(seg, &mut ws.input, &mut ws.x, &mut ws.scratch);
             accumulate_power(&mut acc, &ws.x);
         }
-        Ok(self.finish_psd(acc, nseg))
+        self.finish_psd(acc, nseg)
     }
 
-    pub(crate) fn finish_psd(&self, mut acc: Vec<f64>, nseg: usize) -> Spectrum {
+    /// The PSD from the summed `|X|²` of `nseg` segments, checked finite
+    /// (every mean-averaged PSD, one-shot, parallel or streamed, ends here).
+    pub(crate) fn finish_psd(&self, mut acc: Vec<f64>, nseg: usize) -> Result<Spectrum, Error> {
         let f = self.finish_scale(nseg);
         for (k, a) in acc.iter_mut().enumerate() {
             *a *= f(k);
         }
-        Spectrum {
+        crate::check_output("psd", &acc)?;
+        Ok(Spectrum {
             freq: self.frequencies(),
             values: acc,
             n_segments: nseg,
-        }
+        })
     }
 
     /// Sums of `|X|²`, `|Y|²` and `conj(X) Y` over the segments of two signals.
@@ -432,13 +437,16 @@ impl Welch {
     /// Errors: lengths differ, a non-finite sample, fewer than `nperseg` samples.
     pub fn csd(&self, x: &[f64], y: &[f64]) -> Result<CrossSpectrum, Error> {
         if self.average == Average::Median {
-            return self.csd_median(x, y);
+            let s = self.csd_median(x, y)?;
+            crate::check_complex("pxy", &s.values)?;
+            return Ok(s);
         }
         let (_, _, mut pxy, nseg) = self.cross_sums(x, y)?;
         let f = self.finish_scale(nseg);
         for (k, p) in pxy.iter_mut().enumerate() {
             *p *= f(k);
         }
+        crate::check_complex("pxy", &pxy)?;
         Ok(CrossSpectrum {
             freq: self.frequencies(),
             values: pxy,
@@ -480,6 +488,8 @@ impl Welch {
                 0.0
             });
         }
+        crate::check_complex("h1", &h1)?;
+        crate::check_output("coherence", &coh)?;
         Ok(Frf {
             freq: self.frequencies(),
             h1,

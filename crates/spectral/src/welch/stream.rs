@@ -116,6 +116,6 @@ impl WelchStream {
         if self.welch.average == Average::Median {
             return Ok(self.welch.finish_median(&self.segments));
         }
-        Ok(self.welch.finish_psd(self.acc, self.nseg))
+        self.welch.finish_psd(self.acc, self.nseg)
     }
 }
