@@ -62,7 +62,10 @@ pub use inplane::{
     tno_inplane,
 };
 pub use law::{BottomingForm, DEFAULT_LONGVL, VerticalLaw};
-pub use model::{CornerForces, CornerRoad, CornerTop, LinearSystem, Model, Modes, State};
+pub use model::{
+    AxleForces, AxleMotion, AxleRk4, CornerForces, CornerRoad, CornerTop, LinearSystem, Model,
+    Modes, State,
+};
 pub use params::{
     ContactParams, MAX_MASSES, MassParams, PRESETS, STANDARD_GRAVITY, TopKind, TopParams,
     TyreParams, tno,

@@ -12,6 +12,7 @@ use crate::Error;
 use crate::law::{Bottoming, Law};
 use crate::params::{MAX_MASSES, TopKind, TyreParams};
 
+mod axle;
 mod bottoming;
 mod contact;
 mod corner;
@@ -19,6 +20,7 @@ mod forces;
 mod frf;
 mod linear;
 
+pub use axle::{AxleForces, AxleMotion, AxleRk4};
 pub use corner::{CornerForces, CornerRoad, CornerTop};
 pub(crate) use linear::{rk4_amplification, rk4_radius};
 

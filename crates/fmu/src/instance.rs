@@ -1,0 +1,498 @@
+//! [`Instance`]: one FMU instance as a safe Rust type — the values of the
+//! variable table, the phase of the FMI state machine, and the physics
+//! built at initialisation from a [`SimulationSpec`].
+
+use std::path::{Path, PathBuf};
+
+use envsim::envelope::{EnvelopeSpec, ModelKind};
+use envsim::setup::{RoadKind, SimulationSpec, Tyre, TyreSource};
+use envsim_ringmodel::{AxleMotion, AxleRk4, Integrator, MAX_MASSES, Model, RoadSample, State};
+
+use crate::Error;
+use crate::road::{EffectiveRoad, read_profile};
+use crate::vars::{Causality, Kind, Start, VARIABLES, Value, index};
+
+const ROAD: usize = index("road");
+const V_LATERAL: usize = index("v_lateral");
+const MODEL: usize = index("model");
+const TYRE: usize = index("tyre");
+const INTEGRATOR: usize = index("integrator");
+const IN_PLANE: usize = index("in_plane");
+const X: usize = index("x");
+const VX: usize = index("vx");
+const Z: usize = index("z");
+const VZ: usize = index("vz");
+const FZ: usize = index("fz");
+const FX: usize = index("fx");
+const MY: usize = index("my");
+const W: usize = index("w");
+const BETA: usize = index("beta");
+const DEFLECTION: usize = index("deflection");
+const CONTACT: usize = index("contact");
+const Z_STATIC: usize = index("z_static");
+
+/// Where an instance is in the FMI 2.0 co-simulation state machine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    /// After `fmi2Instantiate` (or `fmi2Reset`): parameters may be set.
+    Instantiated,
+    /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
+    Initialization,
+    /// Stepping.
+    Stepping,
+    /// After `fmi2Terminate`.
+    Terminated,
+}
+
+/// What the physics needs, built once at initialisation.
+#[derive(Debug, Clone)]
+struct Physics {
+    model: Model,
+    road: EffectiveRoad,
+    /// RK4's stability limit, s.
+    limit: f64,
+    /// The stepper of the last sub-step used (rebuilt when it changes).
+    rk4: Option<AxleRk4>,
+    /// The effective road height at the initial x (the reference of `w`).
+    w_ref: f64,
+}
+
+/// What a step changes (and `fmi2GetFMUstate` saves).
+#[derive(Debug, Clone)]
+struct Dynamic {
+    phase: Phase,
+    values: Vec<Value>,
+    time: f64,
+    state: State,
+    /// The road velocity of the last step (0 at the start), m/s.
+    wdot: f64,
+    /// The outputs no longer follow the inputs (an input was set).
+    dirty: bool,
+}
+
+/// A saved state ([`Instance::save`]).
+#[derive(Debug, Clone)]
+pub struct Snapshot(Dynamic);
+
+/// One FMU instance: the table's values, the phase, the physics.
+#[derive(Debug, Clone)]
+pub struct Instance {
+    resources: Option<PathBuf>,
+    dynamic: Dynamic,
+    physics: Option<Physics>,
+}
+
+fn start_values() -> Vec<Value> {
+    VARIABLES
+        .iter()
+        .map(|v| match (v.start, v.kind) {
+            (Start::Real(r), _) => Value::Real(r),
+            (Start::Boolean(b), _) => Value::Boolean(b),
+            (Start::String(s), _) => Value::String(s.to_string()),
+            (Start::Computed, Kind::Integer) => Value::Integer(0),
+            (Start::Computed, _) => Value::Real(0.0),
+        })
+        .collect()
+}
+
+impl Instance {
+    /// A new instance; relative file names are looked up in `resources`
+    /// (the FMU's `resources/` directory, if known).
+    pub fn new(resources: Option<PathBuf>) -> Instance {
+        Instance {
+            resources,
+            dynamic: Dynamic {
+                phase: Phase::Instantiated,
+                values: start_values(),
+                time: 0.0,
+                state: State::rest(),
+                wdot: 0.0,
+                dirty: true,
+            },
+            physics: None,
+        }
+    }
+
+    /// The phase.
+    pub fn phase(&self) -> Phase {
+        self.dynamic.phase
+    }
+
+    /// The time of the current communication point, s.
+    pub fn time(&self) -> f64 {
+        self.dynamic.time
+    }
+
+    /// `fmi2SetupExperiment`: the start time.
+    pub fn setup(&mut self, start: f64) -> Result<(), Error> {
+        self.expect("fmi2SetupExperiment", &[Phase::Instantiated])?;
+        if !start.is_finite() {
+            return Err(Error::Input {
+                name: "startTime",
+                value: start,
+            });
+        }
+        self.dynamic.time = start;
+        Ok(())
+    }
+
+    /// `fmi2EnterInitializationMode`.
+    pub fn enter_initialization(&mut self) -> Result<(), Error> {
+        self.expect("fmi2EnterInitializationMode", &[Phase::Instantiated])?;
+        self.dynamic.phase = Phase::Initialization;
+        Ok(())
+    }
+
+    /// `fmi2ExitInitializationMode`: reads the files, builds the tyre and
+    /// the effective road, puts the tyre in its static equilibrium at the
+    /// initial x. A missing file or a bad parameter is an error naming it.
+    pub fn exit_initialization(&mut self) -> Result<(), Error> {
+        self.expect("fmi2ExitInitializationMode", &[Phase::Initialization])?;
+        let (physics, r0) = self.build()?;
+        let x = self.real(X);
+        let (w, beta) = physics.road.at(x)?;
+        let state = physics.model.equilibrium(beta)?;
+        let z_static = w + r0 - physics.model.static_tyre_deflection();
+        self.dynamic.values[Z_STATIC] = Value::Real(z_static);
+        self.dynamic.state = state;
+        self.dynamic.wdot = 0.0;
+        self.physics = Some(Physics {
+            w_ref: w,
+            ..physics
+        });
+        self.dynamic.phase = Phase::Stepping;
+        self.dynamic.dirty = true;
+        Ok(())
+    }
+
+    /// `fmi2Terminate`.
+    pub fn terminate(&mut self) -> Result<(), Error> {
+        self.expect("fmi2Terminate", &[Phase::Stepping])?;
+        self.dynamic.phase = Phase::Terminated;
+        Ok(())
+    }
+
+    /// `fmi2Reset`: back to the state after instantiation (start values).
+    pub fn reset(&mut self) {
+        *self = Instance::new(self.resources.take());
+    }
+
+    fn expect(&self, call: &'static str, phases: &[Phase]) -> Result<(), Error> {
+        if phases.contains(&self.dynamic.phase) {
+            Ok(())
+        } else {
+            Err(Error::Phase {
+                call,
+                phase: self.dynamic.phase,
+            })
+        }
+    }
+
+    fn real(&self, i: usize) -> f64 {
+        match self.dynamic.values[i] {
+            Value::Real(r) => r,
+            _ => unreachable!("{} is a real", VARIABLES[i].name),
+        }
+    }
+
+    fn string(&self, i: usize) -> &str {
+        match &self.dynamic.values[i] {
+            Value::String(s) => s,
+            _ => unreachable!("{} is a string", VARIABLES[i].name),
+        }
+    }
+
+    /// A file parameter: absolute, or in the resources directory.
+    fn file(&self, name: &str) -> PathBuf {
+        let p = Path::new(name);
+        match &self.resources {
+            Some(dir) if p.is_relative() => dir.join(p),
+            _ => p.to_path_buf(),
+        }
+    }
+
+    /// The set-up the parameters say (the one set-up type of the project).
+    fn spec(&self) -> Result<SimulationSpec, Error> {
+        let model: ModelKind = match self.string(MODEL) {
+            "scp" => ModelKind::Scp,
+            "rwf" => ModelKind::Rwf,
+            "dec" => ModelKind::Dec,
+            other => {
+                return Err(Error::Parameter {
+                    name: "model",
+                    reason: format!(
+                        "{other:?} is not an envelope model of the FMU (scp, rwf, dec; dec3d is not available here)"
+                    ),
+                });
+            }
+        };
+        let integrator = match self.string(INTEGRATOR) {
+            "rk4" => Integrator::Rk4,
+            other => {
+                return Err(Error::Parameter {
+                    name: "integrator",
+                    reason: format!(
+                        "{other:?} is not an integrator of the FMU (rk4; implicit is not available below a moving wheel centre)"
+                    ),
+                });
+            }
+        };
+        if self.dynamic.values[IN_PLANE] == Value::Boolean(true) {
+            return Err(Error::Parameter {
+                name: "in_plane",
+                reason: "the in-plane ring is not available in the FMU (only the vertical ring)"
+                    .into(),
+            });
+        }
+        let tyre = self.string(TYRE);
+        let lower = tyre.to_ascii_lowercase();
+        let tyre = if lower.ends_with(".tir") {
+            TyreSource::Tir(self.file(tyre))
+        } else if lower.ends_with(".toml") {
+            TyreSource::Toml(self.file(tyre))
+        } else {
+            TyreSource::Preset(tyre.to_string())
+        };
+        let vx = self.real(VX);
+        Ok(SimulationSpec {
+            tyre,
+            envelope: Some(EnvelopeSpec::new(model)),
+            road: RoadKind::Raw,
+            // the spec's speed is the run's; the contact law's speed is vx
+            // at initialisation (1 m/s standing in for a host at rest)
+            speed: if vx.abs() > 0.0 { vx.abs() } else { 1.0 },
+            integrator,
+            ..SimulationSpec::default()
+        })
+    }
+
+    /// The physics and the unloaded radius R0 of the envelope's tyre (m).
+    fn build(&self) -> Result<(Physics, f64), Error> {
+        let spec = self.spec()?;
+        let road_name = self.string(ROAD);
+        if road_name.is_empty() {
+            return Err(Error::Parameter {
+                name: "road",
+                reason: "no road file given".into(),
+            });
+        }
+        let path = self.file(road_name);
+        if !path.is_file() {
+            return Err(Error::ReadFile {
+                path,
+                message: "no such file (the road)".into(),
+            });
+        }
+        let v = self.real(V_LATERAL);
+        let resolved = spec.resolve()?;
+        let Tyre::Vertical(params) = &resolved.tyre else {
+            unreachable!("in_plane is refused above")
+        };
+        let profile = read_profile(&path, v)?;
+        envsim::pipeline::enough_samples(profile.z.len()).map_err(envsim::setup::Error::from)?;
+        let env = resolved
+            .envelope(profile.dx)?
+            .expect("a raw road has an envelope");
+        let f = env.apply(&profile.z)?;
+        let model = Model::new(params)?.at_speed(self.real(VX).abs());
+        if !model.has_top_link() {
+            return Err(Error::Parameter {
+                name: "tyre",
+                reason: "has a free top (a quarter car): the FMU's wheel centre is the top of a fixed-top chain".into(),
+            });
+        }
+        let limit = model.rk4_step_limit()?;
+        // the stepper checks the contact law at the model's speed
+        let rk4 = AxleRk4::new(&model, limit)?;
+        let r0 = resolved.envelope.as_ref().map_or(0.0, |e| e.tyre.r0);
+        let physics = Physics {
+            model,
+            road: EffectiveRoad {
+                path,
+                x0: profile.x0,
+                dx: profile.dx,
+                w: f.w,
+                beta: f.beta,
+            },
+            limit,
+            rk4: Some(rk4),
+            w_ref: 0.0,
+        };
+        Ok((physics, r0))
+    }
+
+    /// `fmi2DoStep` from the current communication point over `h` (s):
+    /// the wheel centre moves from the inputs `x, z` at the rates `vx, vz`;
+    /// RK4 sub-steps (the fewest equal ones within its stable step).
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error> {
+        self.expect("fmi2DoStep", &[Phase::Stepping])?;
+        if !(h.is_finite() && h > 0.0) {
+            return Err(Error::Step { h });
+        }
+        if !t.is_finite() {
+            return Err(Error::Input {
+                name: "currentCommunicationPoint",
+                value: t,
+            });
+        }
+        let (x, vx, z, vz) = (self.real(X), self.real(VX), self.real(Z), self.real(VZ));
+        let z_static = self.real(Z_STATIC);
+        let phys = self.physics.as_mut().expect("initialised");
+        let sub = ((h / phys.limit) - 1e-9).ceil().max(1.0);
+        if sub > 1e6 {
+            return Err(Error::Step { h });
+        }
+        let sub = sub as usize;
+        let hs = h / sub as f64;
+        if phys.rk4.as_ref().is_none_or(|r| r.dt() != hs) {
+            phys.rk4 = Some(AxleRk4::new(&phys.model, hs)?);
+        }
+        let rk4 = phys.rk4.as_ref().expect("built");
+        let mut state = self.dynamic.state;
+        let zt = z - z_static;
+        let road_at = |xk: f64| -> Result<RoadSample, Error> {
+            let (w, beta) = phys.road.at(xk)?;
+            Ok(RoadSample {
+                w: w - phys.w_ref,
+                beta,
+            })
+        };
+        let mut from = road_at(x)?;
+        let first = from;
+        let mut to = from;
+        for k in 0..sub {
+            let tk = if k + 1 == sub { h } else { (k + 1) as f64 * hs };
+            to = road_at(x + vx * tk)?;
+            let axle = AxleMotion {
+                z: zt + vz * (k as f64 * hs),
+                v: vz,
+            };
+            rk4.step(&mut state, axle, from, to)?;
+            from = to;
+        }
+        let wdot = (to.w - first.w) / h;
+        let x_end = x + vx * h;
+        self.dynamic.state = state;
+        self.dynamic.wdot = wdot;
+        self.dynamic.time = t + h;
+        self.outputs_at(x_end, zt + vz * h, vz)?;
+        self.dynamic.dirty = false;
+        Ok(())
+    }
+
+    /// Sets the outputs for the wheel centre at `x`, displacement `zt`,
+    /// velocity `vt`, with the current state and the last step's road velocity.
+    fn outputs_at(&mut self, x: f64, zt: f64, vt: f64) -> Result<(), Error> {
+        let phys = self.physics.as_ref().expect("initialised");
+        let (w, beta) = phys.road.at(x)?;
+        let s = &self.dynamic.state;
+        let f = phys
+            .model
+            .axle_forces(zt, vt, &s.z, &s.v, w - phys.w_ref, self.dynamic.wdot, beta);
+        let values = [f.axle, f.road];
+        if values.iter().any(|v| !v.is_finite()) {
+            return Err(Error::Ring(envsim_ringmodel::Error::NonFinite {
+                t: self.dynamic.time,
+            }));
+        }
+        let out = &mut self.dynamic.values;
+        out[FZ] = Value::Real(f.axle);
+        out[FX] = Value::Real(0.0);
+        out[MY] = Value::Real(0.0);
+        out[W] = Value::Real(w);
+        out[BETA] = Value::Real(beta);
+        out[DEFLECTION] = Value::Real(f.deflection);
+        out[CONTACT] = Value::Integer(i32::from(f.road > 0.0));
+        Ok(())
+    }
+
+    /// Brings the outputs up to the inputs set since the last step.
+    fn refresh(&mut self) -> Result<(), Error> {
+        if self.dynamic.dirty && self.physics.is_some() {
+            let zt = self.real(Z) - self.real(Z_STATIC);
+            self.outputs_at(self.real(X), zt, self.real(VZ))?;
+            self.dynamic.dirty = false;
+        }
+        Ok(())
+    }
+
+    fn variable(&self, vr: u32, kind: Kind) -> Result<usize, Error> {
+        match VARIABLES.get(vr as usize) {
+            Some(v) if v.kind == kind => Ok(vr as usize),
+            _ => Err(Error::Reference {
+                vr,
+                kind: kind.name(),
+            }),
+        }
+    }
+
+    /// The value of variable `vr` of type `kind` (outputs computed first).
+    pub fn get(&mut self, vr: u32, kind: Kind) -> Result<&Value, Error> {
+        let i = self.variable(vr, kind)?;
+        if matches!(
+            VARIABLES[i].causality,
+            Causality::Output | Causality::CalculatedParameter
+        ) {
+            self.expect("fmi2Get*", &[Phase::Stepping, Phase::Terminated])?;
+            self.refresh()?;
+        }
+        Ok(&self.dynamic.values[i])
+    }
+
+    /// Sets variable `vr`: a parameter before initialisation ends, an input
+    /// at any time (finite); outputs are not set.
+    pub fn set(&mut self, vr: u32, value: Value) -> Result<(), Error> {
+        let kind = match &value {
+            Value::Real(_) => Kind::Real,
+            Value::Integer(_) => Kind::Integer,
+            Value::Boolean(_) => Kind::Boolean,
+            Value::String(_) => Kind::String,
+        };
+        let i = self.variable(vr, kind)?;
+        let var = &VARIABLES[i];
+        match var.causality {
+            Causality::Parameter => self.expect(
+                "fmi2Set* of a parameter",
+                &[Phase::Instantiated, Phase::Initialization],
+            )?,
+            Causality::Input => {}
+            _ => return Err(Error::NotSettable { name: var.name }),
+        }
+        if let Value::Real(r) = value
+            && !r.is_finite()
+        {
+            return Err(Error::Input {
+                name: var.name,
+                value: r,
+            });
+        }
+        if var.causality == Causality::Input {
+            self.dynamic.dirty = true;
+        }
+        self.dynamic.values[i] = value;
+        Ok(())
+    }
+
+    /// `fmi2GetFMUstate`: everything a step changes.
+    pub fn save(&self) -> Snapshot {
+        Snapshot(self.dynamic.clone())
+    }
+
+    /// `fmi2SetFMUstate`: back to a saved state of this instance (or of one
+    /// with the same physics).
+    pub fn restore(&mut self, s: &Snapshot) -> Result<(), Error> {
+        if s.0.phase == Phase::Stepping && self.physics.is_none() {
+            return Err(Error::Phase {
+                call: "fmi2SetFMUstate of an initialised state",
+                phase: self.dynamic.phase,
+            });
+        }
+        self.dynamic = s.0.clone();
+        Ok(())
+    }
+
+    /// The chain's displacements (m, from the static equilibrium).
+    pub fn displacements(&self) -> [f64; MAX_MASSES] {
+        self.dynamic.state.z
+    }
+}

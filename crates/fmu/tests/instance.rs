@@ -1,0 +1,321 @@
+//! The FMU instance against the project's fixed-axle run and an
+//! independent RK4 of the moving wheel centre; state save/restore, reset,
+//! two instances, bad input.
+
+use envsim::envelope::{EnvelopeSpec, ModelKind};
+use envsim::setup::SimulationSpec;
+use envsim_fmu::vars::{Kind, Value, index};
+use envsim_fmu::{Error, Instance};
+use envsim_ringmodel::{CornerRoad, CornerTop, MAX_MASSES, Model, TyreParams};
+
+const ROAD: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/data/road.csv");
+const CRG: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../examples/data/belgian_block.crg"
+);
+const V: f64 = 20.0;
+
+fn vr(name: &str) -> u32 {
+    index(name) as u32
+}
+
+fn real(f: &mut Instance, name: &str) -> f64 {
+    match f.get(vr(name), Kind::Real).unwrap() {
+        Value::Real(r) => *r,
+        v => panic!("{name}: {v:?}"),
+    }
+}
+
+/// The road's heights, read here on their own (x,z after '#' comments).
+fn road_z() -> (f64, Vec<f64>) {
+    let text = std::fs::read_to_string(ROAD).unwrap();
+    let rows: Vec<(f64, f64)> = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with('x'))
+        .map(|l| {
+            let (a, b) = l.split_once(',').unwrap();
+            (a.parse().unwrap(), b.parse().unwrap())
+        })
+        .collect();
+    (rows[1].0 - rows[0].0, rows.iter().map(|r| r.1).collect())
+}
+
+fn initialised(model: &str, vx: f64) -> Instance {
+    let mut f = Instance::new(None);
+    f.set(vr("road"), Value::String(ROAD.into())).unwrap();
+    f.set(vr("model"), Value::String(model.into())).unwrap();
+    f.set(vr("vx"), Value::Real(vx)).unwrap();
+    f.enter_initialization().unwrap();
+    f.exit_initialization().unwrap();
+    let z0 = real(&mut f, "z_static");
+    f.set(vr("z"), Value::Real(z0)).unwrap();
+    f
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1.0)
+}
+
+#[test]
+fn fixed_axle_equals_the_fixed_rim_run() {
+    let (dx, z) = road_z();
+    for model in [ModelKind::Dec, ModelKind::Scp, ModelKind::Rwf] {
+        let spec = SimulationSpec {
+            speed: V,
+            envelope: Some(EnvelopeSpec::new(model)),
+            ..SimulationSpec::default()
+        };
+        let out = spec.resolve().unwrap().simulate(&z, None, dx).unwrap();
+        let col = |n: &str| out.column(n).unwrap();
+        let (f_axle, w, beta) = (col("f_axle"), col("w"), col("beta"));
+        let name = format!("{model:?}").to_lowercase();
+        let mut f = initialised(&name, V);
+        let h = dx / V;
+        let mut worst = 0.0f64;
+        for i in 0..z.len() {
+            if i > 0 {
+                f.set(vr("x"), Value::Real((i - 1) as f64 * dx)).unwrap();
+                f.do_step((i - 1) as f64 * h, h).unwrap();
+            }
+            worst = worst
+                .max(rel(real(&mut f, "fz"), f_axle[i]))
+                .max(rel(real(&mut f, "w"), w[i]))
+                .max(rel(real(&mut f, "beta"), beta[i]));
+        }
+        assert!(worst <= 1e-9, "{name}: worst relative difference {worst:e}");
+    }
+}
+
+/// RK4 of the chain below a wheel centre moving as `zt(k, tau)` (step k's
+/// displacement and velocity `tau` into the step), written here on
+/// `Model::corner_accel` (the vehicle crate's moving-top forces).
+fn reference(
+    model: &Model,
+    w: &dyn Fn(f64) -> f64,
+    zt: &dyn Fn(usize, f64) -> (f64, f64),
+    h: f64,
+    n: usize,
+) -> Vec<f64> {
+    let mut z = [0.0; MAX_MASSES];
+    let mut v = [0.0; MAX_MASSES];
+    let m = model.n_masses();
+    let mut out = Vec::new();
+    for k in 0..n {
+        let top = |tau: f64| {
+            let (z, v) = zt(k, tau);
+            CornerTop { z, v, extra: 0.0 }
+        };
+        let t = k as f64 * h;
+        let wdot = (w(t + h) - w(t)) / h;
+        let road = |t: f64| CornerRoad {
+            w: w(t),
+            wdot,
+            beta: 0.0,
+        };
+        let f = |tau: f64, z: &[f64; MAX_MASSES], v: &[f64; MAX_MASSES]| {
+            let mut a = [0.0; MAX_MASSES];
+            model.corner_accel(top(tau), z, v, road(t + tau), &mut a);
+            a
+        };
+        let a1 = f(0.0, &z, &v);
+        let (mut z2, mut v2) = (z, v);
+        for j in 0..m {
+            z2[j] = z[j] + 0.5 * h * v[j];
+            v2[j] = v[j] + 0.5 * h * a1[j];
+        }
+        let a2 = f(0.5 * h, &z2, &v2);
+        let (mut z3, mut v3) = (z, v);
+        for j in 0..m {
+            z3[j] = z[j] + 0.5 * h * v2[j];
+            v3[j] = v[j] + 0.5 * h * a2[j];
+        }
+        let a3 = f(0.5 * h, &z3, &v3);
+        let (mut z4, mut v4) = (z, v);
+        for j in 0..m {
+            z4[j] = z[j] + h * v3[j];
+            v4[j] = v[j] + h * a3[j];
+        }
+        let a4 = f(h, &z4, &v4);
+        for j in 0..m {
+            z[j] += h / 6.0 * (v[j] + 2.0 * v2[j] + 2.0 * v3[j] + v4[j]);
+            v[j] += h / 6.0 * (a1[j] + 2.0 * a2[j] + 2.0 * a3[j] + a4[j]);
+        }
+        let mut a = [0.0; MAX_MASSES];
+        let forces = model.corner_accel(top(h), &z, &v, road(t + h), &mut a);
+        out.push(forces.top);
+    }
+    out
+}
+
+#[test]
+fn a_moving_wheel_centre_follows_an_independent_rk4() {
+    // A flat road: the wheel centre moves piecewise linearly (the FMU's
+    // input held over each step: z at the step's start, vz its rate).
+    let flat = std::env::temp_dir().join(format!("fmu-flat-{}.csv", std::process::id()));
+    let mut text = String::from("x,z\n");
+    for i in 0..2001 {
+        text.push_str(&format!("{},0\n", i as f64 * 0.01));
+    }
+    std::fs::write(&flat, text).unwrap();
+    let mut f = Instance::new(None);
+    f.set(vr("road"), Value::String(flat.to_string_lossy().into()))
+        .unwrap();
+    f.set(vr("vx"), Value::Real(V)).unwrap();
+    f.enter_initialization().unwrap();
+    f.exit_initialization().unwrap();
+    let z0 = real(&mut f, "z_static");
+    let h = 1e-4;
+    let (amp, freq) = (0.004, 15.0);
+    let n = 1000;
+    // the wheel centre at the step points: a sine; linear in between
+    let at = |k: usize| amp * (2.0 * std::f64::consts::PI * freq * k as f64 * h).sin();
+    let zt = |k: usize, tau: f64| {
+        let vz = (at(k + 1) - at(k)) / h;
+        (at(k) + vz * tau, vz)
+    };
+    let model = Model::new(&TyreParams::tno_205_60_r15())
+        .unwrap()
+        .at_speed(V);
+    let want = reference(&model, &|_| 0.0, &zt, h, n);
+    let mut worst = 0.0f64;
+    for (k, want) in want.iter().enumerate() {
+        f.set(vr("x"), Value::Real(k as f64 * h * V)).unwrap();
+        f.set(vr("z"), Value::Real(z0 + at(k))).unwrap();
+        f.set(vr("vz"), Value::Real((at(k + 1) - at(k)) / h))
+            .unwrap();
+        f.do_step(k as f64 * h, h).unwrap();
+        worst = worst.max(rel(real(&mut f, "fz"), *want));
+    }
+    std::fs::remove_file(&flat).ok();
+    assert!(worst <= 1e-9, "worst relative difference {worst:e}");
+    // and the force really moved: the sidewall carries the motion
+    assert!(want.iter().cloned().fold(0.0, f64::max) > 4500.0);
+}
+
+#[test]
+fn save_restore_is_exact_and_reset_starts_over() {
+    let (dx, _) = road_z();
+    let h = dx / V;
+    let mut f = initialised("dec", V);
+    let run = |f: &mut Instance, from: usize, n: usize| -> Vec<u64> {
+        (from..from + n)
+            .map(|i| {
+                f.set(vr("x"), Value::Real(i as f64 * dx)).unwrap();
+                f.do_step(i as f64 * h, h).unwrap();
+                real(f, "fz").to_bits()
+            })
+            .collect()
+    };
+    run(&mut f, 0, 2300);
+    let saved = f.save();
+    let first = run(&mut f, 2300, 200);
+    f.restore(&saved).unwrap();
+    assert_eq!(run(&mut f, 2300, 200), first);
+
+    // a second instance, stepped in between, changes nothing
+    let mut g = initialised("dec", V);
+    f.restore(&saved).unwrap();
+    run(&mut g, 0, 2400);
+    assert_eq!(run(&mut f, 2300, 200), first);
+
+    f.reset();
+    assert_eq!(f.phase(), envsim_fmu::Phase::Instantiated);
+    assert_eq!(
+        f.get(vr("road"), Kind::String).unwrap(),
+        &Value::String(String::new())
+    );
+    let mut again = initialised("dec", V);
+    let fresh = run(&mut again, 0, 2500);
+    let mut f = initialised("dec", V);
+    assert_eq!(run(&mut f, 0, 2500), fresh);
+}
+
+#[test]
+fn a_long_host_step_sub_steps_and_converges() {
+    let (dx, _) = road_z();
+    // 20 road samples per host step: far beyond RK4's stable step
+    let run = |h: f64| {
+        let mut f = initialised("dec", V);
+        let steps = (0.1 / h).round() as usize;
+        for i in 0..steps {
+            f.set(vr("x"), Value::Real(i as f64 * h * V)).unwrap();
+            f.do_step(i as f64 * h, h).unwrap();
+        }
+        real(&mut f, "fz")
+    };
+    let coarse = run(20.0 * dx / V);
+    let fine = run(dx / V);
+    assert!(
+        coarse.is_finite() && (coarse - fine).abs() < 0.02 * fine.abs(),
+        "{coarse} vs {fine}"
+    );
+}
+
+fn init_err(set: &[(&str, Value)]) -> Error {
+    let mut f = Instance::new(None);
+    f.set(vr("road"), Value::String(ROAD.into())).unwrap();
+    for (n, v) in set {
+        f.set(vr(n), v.clone()).unwrap();
+    }
+    f.enter_initialization().unwrap();
+    f.exit_initialization().unwrap_err()
+}
+
+#[test]
+fn bad_input_is_an_error_naming_it() {
+    let e = init_err(&[("road", Value::String("/no/such/road.csv".into()))]).to_string();
+    assert!(e.contains("/no/such/road.csv"), "{e}");
+    let e = init_err(&[("tyre", Value::String("/no/such/tyre.tir".into()))]).to_string();
+    assert!(e.contains("/no/such/tyre.tir"), "{e}");
+    let e = init_err(&[("model", Value::String("dec9".into()))]).to_string();
+    assert!(e.starts_with("model: "), "{e}");
+    let e = init_err(&[("in_plane", Value::Boolean(true))]).to_string();
+    assert!(e.starts_with("in_plane: "), "{e}");
+    let e = init_err(&[
+        ("road", Value::String(CRG.into())),
+        ("v_lateral", Value::Real(50.0)),
+    ])
+    .to_string();
+    assert!(e.contains("50"), "{e}");
+    let e = init_err(&[("x", Value::Real(-3.0))]).to_string();
+    assert!(e.contains("off the road"), "{e}");
+
+    let mut f = initialised("dec", V);
+    let e = f
+        .set(vr("vz"), Value::Real(f64::NAN))
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("vz = NaN"), "{e}");
+    let e = f.do_step(0.0, -1e-3).unwrap_err().to_string();
+    assert!(e.contains("-0.001"), "{e}");
+    assert!(f.set(vr("fz"), Value::Real(1.0)).is_err());
+    assert!(f.set(vr("model"), Value::String("scp".into())).is_err());
+    assert!(f.get(vr("model"), Kind::Real).is_err());
+    // the wheel driven past the road's end
+    f.set(vr("x"), Value::Real(19.99)).unwrap();
+    let e = f.do_step(0.0, 1.0).unwrap_err().to_string();
+    assert!(e.contains("off the road"), "{e}");
+}
+
+#[test]
+fn the_crg_long_section_runs() {
+    let mut f = Instance::new(None);
+    f.set(vr("road"), Value::String(CRG.into())).unwrap();
+    f.set(vr("vx"), Value::Real(10.0)).unwrap();
+    f.set(vr("x"), Value::Real(730.0)).unwrap();
+    f.enter_initialization().unwrap();
+    f.exit_initialization().unwrap();
+    let x0 = 730.0;
+    let z0 = real(&mut f, "z_static");
+    f.set(vr("z"), Value::Real(z0)).unwrap();
+    f.set(vr("x"), Value::Real(x0)).unwrap();
+    let h = 1e-3;
+    let mut fmax = 0.0f64;
+    for i in 0..500 {
+        f.set(vr("x"), Value::Real(x0 + i as f64 * h * 10.0))
+            .unwrap();
+        f.do_step(i as f64 * h, h).unwrap();
+        fmax = fmax.max(real(&mut f, "fz"));
+    }
+    assert!(fmax > 4000.0 && fmax.is_finite());
+}
