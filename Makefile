@@ -5,7 +5,7 @@ VENV ?= .venv
 VPY := $(VENV)/bin/python
 CARGO ?= cargo
 
-.PHONY: test rust-check rust-test doc python-test venv wheel bench compare study fmt fuzz cargo-fuzz
+.PHONY: test rust-check rust-test doc python-test venv wheel bench compare study fmt fuzz cargo-fuzz fmu
 
 test: rust-check rust-test doc python-test
 
@@ -25,7 +25,7 @@ doc:
 $(VPY):
 	$(PYTHON) -m venv $(VENV)
 	$(VPY) -m pip install --quiet --upgrade pip
-	$(VPY) -m pip install --quiet "maturin>=1.9.4,<2" numpy scipy pytest pandas mypy pycrg "dask[distributed]" rainflow fatpack rfcnt
+	$(VPY) -m pip install --quiet "maturin>=1.9.4,<2" numpy scipy pytest pandas mypy pycrg "dask[distributed]" rainflow fatpack rfcnt fmpy
 
 venv: $(VPY)
 
@@ -39,6 +39,16 @@ python-test: wheel
 	$(CARGO) build --release --locked --bin envsim
 	ENVSIM_BIN=$(CURDIR)/target/release/envsim $(VPY) -m pytest -q tests/python
 	cd /tmp && $(CURDIR)/$(VPY) -m mypy.stubtest envsim._envsim
+
+# The FMU (FMI 2.0 co-simulation, linux64) of the tyre on the shipped road
+# and .tir (both in resources/; the road and tyre parameters take other files
+# by absolute path): $(FMU). docs/fmu.md.
+FMU ?= target/fmu/envsim_tyre.fmu
+fmu:
+	$(CARGO) build --release --locked -p envsim-cli -p envsim-fmu
+	mkdir -p $(dir $(FMU))
+	target/release/envsim fmu --road examples/data/road.csv --model dec \
+	  --tir examples/data/tno_205_60r15.tir --lib target/release/libenvsim_fmu.so -o $(FMU)
 
 # Long mode of the seeded fuzz tests of every reader (make test runs 256
 # cases each): FUZZ_CASES cases, release build. FUZZ_CASES=10000000 runs for hours.

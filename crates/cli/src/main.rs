@@ -8,6 +8,7 @@ mod comfort;
 mod dec3d;
 mod fatigue;
 mod filter;
+mod fmu;
 mod info;
 mod io;
 mod iri;
@@ -95,6 +96,8 @@ enum Command {
     Comfort(comfort::ComfortArgs),
     /// Frequency-weighted acceleration (ISO 8041-1 Wk, Wd, Wf, ...), streamed.
     Weight(comfort::WeightArgs),
+    /// Pack the tyre on a road as an FMI 2.0 co-simulation FMU.
+    Fmu(fmu::FmuArgs),
     /// Print a shell completion script.
     #[command(after_long_help = COMPLETIONS_EXAMPLES)]
     Completions {
@@ -149,6 +152,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Damage(a) => fatigue::run_damage(a),
         Command::Comfort(a) => comfort::run_comfort(a),
         Command::Weight(a) => comfort::run_weight(a),
+        Command::Fmu(a) => fmu::run(a),
         Command::Completions { shell } => {
             // Generated into memory: clap_complete panics on a write error.
             let mut cmd = Cli::command();

@@ -6,7 +6,7 @@
 //!   the physics built from a [`envsim::setup::SimulationSpec`] (tyre,
 //!   envelope, integrator) and the road file, the chain integrated below the
 //!   prescribed wheel centre ([`envsim_ringmodel::AxleRk4`]);
-//! * `ffi`: the `fmi2*` C functions, which only translate pointers and
+//! * [`ffi`]: the `fmi2*` C functions, which only translate pointers and
 //!   status codes, call [`Instance`], and catch every panic;
 //! * [`pack`]: the `.fmu` archive (a zip of the description, the binary and
 //!   the resources).
@@ -42,7 +42,7 @@
 
 use std::path::PathBuf;
 
-mod ffi;
+pub mod ffi;
 mod instance;
 pub mod pack;
 pub mod road;

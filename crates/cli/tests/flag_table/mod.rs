@@ -460,6 +460,19 @@ pub fn table(cmd: &str, f: &Files) -> Option<Table> {
                 vec![("", s(&[&f.acc, "--column", "a", "--weighting", "wk"]))]
             }
         }
+        "fmu" => {
+            let toml = data("tno-205-60-r15.toml");
+            rows.extend([
+                ("road", row(Some(&f.crg))),
+                ("v", row(Some("0.5")).with(&["--road", &f.crg])),
+                ("tir", row(Some(&f.tir))),
+                ("params", row(Some(&toml))),
+                ("preset", row(Some("seed"))),
+                ("lib", row(Some(&f.tir))),
+                ("output", row(Some("other.fmu"))),
+            ]);
+            vec![("", s(&["--road", &f.road, "--output", "out.fmu"]))]
+        }
         "info" => {
             rows.extend([("json", row(None)), ("format", row(Some("crg")))]);
             vec![("", s(&[&f.road]))]
