@@ -152,6 +152,15 @@ pub fn run(a: FmuArgs) -> Result<()> {
         ))
         .into());
     }
+    if let Some((n, _)) = resources
+        .iter()
+        .find(|(n, _)| n == envsim_fmu::vars::STARTS_FILE)
+    {
+        return Err(crate::UsageError(format!(
+            "{n:?} is the name of the FMU's own start-value file: rename the input"
+        ))
+        .into());
+    }
     let starts = [
         ("road", Value::String(road)),
         ("v_lateral", Value::Real(a.v)),
@@ -189,6 +198,11 @@ pub fn run(a: FmuArgs) -> Result<()> {
     check.enter_initialization().map_err(translate)?;
     check.exit_initialization().map_err(translate)?;
     let description = model_description(&starts).map_err(translate)?;
+    let names = envsim_fmu::vars::starts_file(&starts).map_err(translate)?;
+    resources.push((
+        envsim_fmu::vars::STARTS_FILE.to_string(),
+        names.into_bytes(),
+    ));
     let lib_path = match &a.lib {
         Some(p) => PathBuf::from(p),
         None => default_lib()?,

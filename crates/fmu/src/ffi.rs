@@ -292,7 +292,13 @@ pub unsafe extern "C" fn fmi2Instantiate(
             return std::ptr::null_mut();
         }
         let dir = location.ok().flatten().and_then(resource_dir);
-        comp.instance = Instance::new(dir);
+        match Instance::open(dir) {
+            Ok(i) => comp.instance = i,
+            Err(e) => {
+                comp.log(ERROR, "logStatusError", &format!("fmi2Instantiate: {e}"));
+                return std::ptr::null_mut();
+            }
+        }
         Box::into_raw(comp) as *mut c_void
     }));
     made.unwrap_or(std::ptr::null_mut())

@@ -78,6 +78,8 @@ pub struct Snapshot(Dynamic);
 #[derive(Debug, Clone)]
 pub struct Instance {
     resources: Option<PathBuf>,
+    /// The start values (the table's, or the packed FMU's).
+    starts: Vec<Value>,
     dynamic: Dynamic,
     physics: Option<Physics>,
 }
@@ -99,17 +101,42 @@ impl Instance {
     /// A new instance; relative file names are looked up in `resources`
     /// (the FMU's `resources/` directory, if known).
     pub fn new(resources: Option<PathBuf>) -> Instance {
+        Instance::with_starts(resources, start_values())
+    }
+
+    /// A new instance of a packed FMU: the start values of its
+    /// `resources/` ([`crate::vars::STARTS_FILE`], if there is one) over the
+    /// table's.
+    pub fn open(resources: Option<PathBuf>) -> Result<Instance, Error> {
+        let mut starts = start_values();
+        if let Some(dir) = &resources {
+            let path = dir.join(crate::vars::STARTS_FILE);
+            if path.is_file() {
+                let text = std::fs::read_to_string(&path).map_err(|e| Error::ReadFile {
+                    path: path.clone(),
+                    message: e.to_string(),
+                })?;
+                for (i, v) in crate::vars::parse_starts(&text)? {
+                    starts[i] = v;
+                }
+            }
+        }
+        Ok(Instance::with_starts(resources, starts))
+    }
+
+    fn with_starts(resources: Option<PathBuf>, starts: Vec<Value>) -> Instance {
         Instance {
             resources,
             dynamic: Dynamic {
                 phase: Phase::Instantiated,
-                values: start_values(),
+                values: starts.clone(),
                 time: 0.0,
                 state: State::rest(),
                 wdot: 0.0,
                 dirty: true,
             },
             physics: None,
+            starts,
         }
     }
 
@@ -174,7 +201,7 @@ impl Instance {
 
     /// `fmi2Reset`: back to the state after instantiation (start values).
     pub fn reset(&mut self) {
-        *self = Instance::new(self.resources.take());
+        *self = Instance::with_starts(self.resources.take(), std::mem::take(&mut self.starts));
     }
 
     fn expect(&self, call: &'static str, phases: &[Phase]) -> Result<(), Error> {

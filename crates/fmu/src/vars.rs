@@ -483,3 +483,65 @@ pub fn model_description(starts: &[(&str, Value)]) -> Result<String, Error> {
     x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
     Ok(x)
 }
+
+/// The file in `resources/` that holds the packed FMU's start values (the
+/// same as its description's): an instance starts from them.
+pub const STARTS_FILE: &str = "envsim_fmu.starts";
+
+/// The text of [`STARTS_FILE`]: one `name=value` line per start given
+/// (checked as [`model_description`] checks them; `\\` and `\n` escaped).
+pub fn starts_file(starts: &[(&str, Value)]) -> Result<String, Error> {
+    model_description(starts)?;
+    let mut out = String::new();
+    for (name, value) in starts {
+        let v = match value {
+            Value::Real(r) => format!("{r:?}"),
+            Value::Integer(i) => i.to_string(),
+            Value::Boolean(b) => b.to_string(),
+            Value::String(s) => s.replace('\\', "\\\\").replace('\n', "\\n"),
+        };
+        out.push_str(&format!("{name}={v}\n"));
+    }
+    Ok(out)
+}
+
+/// The start values of a [`STARTS_FILE`] text, by value reference; a line
+/// that is not a parameter of the table with a value of its type is
+/// [`Error::Parameter`].
+pub fn parse_starts(text: &str) -> Result<Vec<(usize, Value)>, Error> {
+    let bad = |line: &str| Error::Parameter {
+        name: "starts",
+        reason: format!("{STARTS_FILE}: {line:?} is not name=value of a parameter"),
+    };
+    let mut out = Vec::new();
+    for line in text.lines().filter(|l| !l.is_empty()) {
+        let (name, v) = line.split_once('=').ok_or_else(|| bad(line))?;
+        let (i, var) = VARIABLES
+            .iter()
+            .enumerate()
+            .find(|(_, x)| x.name == name && x.causality == Causality::Parameter)
+            .ok_or_else(|| bad(line))?;
+        let value = match var.kind {
+            Kind::Real => Value::Real(v.parse().map_err(|_| bad(line))?),
+            Kind::Integer => Value::Integer(v.parse().map_err(|_| bad(line))?),
+            Kind::Boolean => Value::Boolean(v.parse().map_err(|_| bad(line))?),
+            Kind::String => {
+                let mut s = String::with_capacity(v.len());
+                let mut chars = v.chars();
+                while let Some(c) = chars.next() {
+                    match (c, c == '\\') {
+                        (_, true) => match chars.next() {
+                            Some('n') => s.push('\n'),
+                            Some('\\') => s.push('\\'),
+                            _ => return Err(bad(line)),
+                        },
+                        (c, false) => s.push(c),
+                    }
+                }
+                Value::String(s)
+            }
+        };
+        out.push((i, value));
+    }
+    Ok(out)
+}

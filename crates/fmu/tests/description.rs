@@ -97,3 +97,29 @@ fn start_values_are_set_and_escaped_and_checked() {
     assert!(model_description(&[("v_lateral", Value::String("x".into()))]).is_err());
     assert!(model_description(&[("x", Value::Real(1.0))]).is_err());
 }
+
+#[test]
+fn the_packed_start_values_round_trip_and_an_instance_starts_from_them() {
+    use envsim_fmu::vars::{STARTS_FILE, index, parse_starts, starts_file};
+    let starts = [
+        ("road", Value::String("a\\b\nc=d.csv".into())),
+        ("v_lateral", Value::Real(-0.25)),
+        ("in_plane", Value::Boolean(true)),
+    ];
+    let text = starts_file(&starts).unwrap();
+    let back = parse_starts(&text).unwrap();
+    let want: Vec<(usize, Value)> = starts.iter().map(|(n, v)| (index(n), v.clone())).collect();
+    assert_eq!(back, want);
+    assert!(parse_starts("fz=1").is_err());
+    assert!(parse_starts("v_lateral=abc").is_err());
+    let dir = std::env::temp_dir().join(format!("fmu-starts-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join(STARTS_FILE), &text).unwrap();
+    let mut f = envsim_fmu::Instance::open(Some(dir.clone())).unwrap();
+    let vr = index("v_lateral") as u32;
+    assert_eq!(f.get(vr, Kind::Real).unwrap(), &Value::Real(-0.25));
+    f.set(vr, Value::Real(1.0)).unwrap();
+    f.reset();
+    assert_eq!(f.get(vr, Kind::Real).unwrap(), &Value::Real(-0.25));
+    std::fs::remove_dir_all(&dir).ok();
+}
