@@ -22,6 +22,14 @@ pub const fn corner_dof(i: usize, j: usize) -> usize {
     4 + i * MAX_MASSES + j
 }
 
+/// The coordinates of the corner starting at `o` (its chain's masses).
+#[inline(always)]
+pub(crate) fn chunk(x: &[f64; N_DOF], o: usize) -> &[f64; MAX_MASSES] {
+    (&x[o..o + MAX_MASSES])
+        .try_into()
+        .expect("a corner's coordinates lie inside N_DOF")
+}
+
 /// Half car or full car.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Layout {
@@ -315,8 +323,11 @@ impl Vehicle {
     /// `z_unsprung − z_point`.
     pub fn travel(&self, q: &[f64; N_DOF], i: usize) -> f64 {
         let c = &self.corners[i];
-        let zero = [0.0; N_DOF];
-        q[corner_dof(i, 0)] - self.point(q, &zero, c.x, c.y).0
+        let zp = match self.layout {
+            Layout::Half => q[0] + c.x * q[1],
+            Layout::Full => q[0] + c.x * q[1] + c.y * q[2],
+        };
+        q[corner_dof(i, 0)] - zp
     }
 
     /// Accelerations `a` of every coordinate, and each corner's forces, for
@@ -353,19 +364,20 @@ impl Vehicle {
         for i in 0..nc {
             let c = &self.corners[i];
             let (zt, vt) = self.point(q, u, c.x, c.y);
-            let mut z = [0.0; MAX_MASSES];
-            let mut v = [0.0; MAX_MASSES];
-            let n = c.model.n_masses();
-            z[..n].copy_from_slice(&q[corner_dof(i, 0)..corner_dof(i, 0) + n]);
-            v[..n].copy_from_slice(&u[corner_dof(i, 0)..corner_dof(i, 0) + n]);
-            let mut ac = [0.0; MAX_MASSES];
+            // the corner's coordinates in place (no copy): its chain reads and
+            // writes only its own masses `0..n`
+            let o = corner_dof(i, 0);
+            let z = chunk(q, o);
+            let v = chunk(u, o);
             let top = CornerTop {
                 z: zt,
                 v: vt,
                 extra: extra[i],
             };
-            let f = c.model.corner_accel(top, &z, &v, roads[i], &mut ac);
-            a[corner_dof(i, 0)..corner_dof(i, 0) + n].copy_from_slice(&ac[..n]);
+            let ac: &mut [f64; MAX_MASSES] = (&mut a[o..o + MAX_MASSES])
+                .try_into()
+                .expect("a corner's coordinates lie inside N_DOF");
+            let f = c.model.corner_accel(top, z, v, roads[i], ac);
             let df = f.top - c.model.static_top_force();
             sum[c.axle] += df;
             ysum[c.axle] += c.y * df;

@@ -5,7 +5,7 @@ use envsim_ringmodel::{CornerForces, CornerRoad, RoadSample, rk4_amplification};
 
 use crate::Error;
 use crate::implicit::Trapezoidal;
-use crate::model::{MAX_CORNERS, N_DOF, Vehicle, VehicleState, corner_dof};
+use crate::model::{MAX_CORNERS, N_DOF, Vehicle, VehicleState, chunk, corner_dof};
 
 impl Vehicle {
     /// The largest stable RK4 step, s: the smallest over the eigenvalues `λ`
@@ -74,7 +74,6 @@ impl Vehicle {
         to: &[RoadSample],
     ) -> ([CornerForces; MAX_CORNERS], [f64; N_DOF]) {
         let [r0, rm, r1] = corner_roads(from, to, h, self.corners().len());
-        let dofs = self.active_dofs();
         let (q0, u0) = (s.q, s.u);
         let mut f = [CornerForces { fz: 0.0, top: 0.0 }; MAX_CORNERS];
         let mut a1 = [0.0; N_DOF];
@@ -84,25 +83,25 @@ impl Vehicle {
         let mut qt = q0;
         let mut ut = u0;
         self.accel(&q0, &u0, &r0, &mut a1, &mut f);
-        for &j in &dofs {
+        for j in 0..N_DOF {
             qt[j] = q0[j] + 0.5 * h * u0[j];
             ut[j] = u0[j] + 0.5 * h * a1[j];
         }
         let u2 = ut;
         self.accel(&qt, &u2, &rm, &mut a2, &mut f);
-        for &j in &dofs {
+        for j in 0..N_DOF {
             qt[j] = q0[j] + 0.5 * h * u2[j];
             ut[j] = u0[j] + 0.5 * h * a2[j];
         }
         let u3 = ut;
         self.accel(&qt, &u3, &rm, &mut a3, &mut f);
-        for &j in &dofs {
+        for j in 0..N_DOF {
             qt[j] = q0[j] + h * u3[j];
             ut[j] = u0[j] + h * a3[j];
         }
         let u4 = ut;
         self.accel(&qt, &u4, &r1, &mut a4, &mut f);
-        for &j in &dofs {
+        for j in 0..N_DOF {
             s.q[j] = q0[j] + h / 6.0 * (u0[j] + 2.0 * u2[j] + 2.0 * u3[j] + u4[j]);
             s.u[j] = u0[j] + h / 6.0 * (a1[j] + 2.0 * a2[j] + 2.0 * a3[j] + a4[j]);
         }
@@ -321,11 +320,10 @@ impl VehicleSim {
         for i in 0..nc {
             row.fz[i] = f[i].fz;
             row.travel[i] = v.travel(&s.q, i);
-            let mut z = [0.0; envsim_ringmodel::MAX_MASSES];
             let c = &v.corners()[i];
-            let n = c.model.n_masses();
-            z[..n].copy_from_slice(&s.q[corner_dof(i, 0)..corner_dof(i, 0) + n]);
-            row.deflection[i] = c.model.tyre_deflection(&z, rel[i].w);
+            row.deflection[i] = c
+                .model
+                .tyre_deflection(chunk(&s.q, corner_dof(i, 0)), rel[i].w);
         }
         row
     }

@@ -1,0 +1,67 @@
+"""Full car on four rigid-ring tyres: 10⁶ envsim RK4 steps against
+scipy.integrate.solve_ivp on the same equations in numpy
+(benches/vehicle_numpy.py), in one Python process (issue 21's target: ≥ 100×).
+
+envsim's side is the example `crates/vehicle/examples/vehicle_run.rs`
+(`vehicle_run time sedan 1000000 1e-4 20`: the sedan at 20 m/s, dt = 0.1 ms,
+100 s of road; the time of its stepping loop, and the wall time of the whole
+process), called from here: `envsim.vehicle_simulate` (the Python surface) is
+not timed by this script. solve_ivp runs the numpy equations on the same road
+(the same analytic formula) for `T_SCIPY` seconds from the start, and its time
+is scaled to the 100 s of the 10⁶ steps (its cost per simulated second is
+about constant once the bump is passed: the road is stationary after).
+
+    make compare      # or:
+    cargo build --release -p envsim-vehicle --example vehicle_run
+    .venv/bin/python benches/vehicle_scipy.py
+"""
+
+import os
+import pathlib
+import re
+import subprocess
+import sys
+import time
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benches"))
+import vehicle_numpy as vn  # noqa: E402
+
+STEPS = 1_000_000
+DT = 1e-4
+SPEED = 20.0
+T_SCIPY = float(os.environ.get("T_SCIPY", "1.0"))
+
+
+def main():
+    exe = os.environ.get("ENVSIM_VEHICLE_RUN", str(ROOT / "target/release/examples/vehicle_run"))
+    t0 = time.perf_counter()
+    out = subprocess.run([exe, "time", "sedan", str(STEPS), repr(DT), repr(SPEED)],
+                         capture_output=True, text=True, check=True).stdout
+    wall = time.perf_counter() - t0
+    loop = float(re.search(r"seconds=([0-9.e+-]+)", out).group(1))
+    sim_t = STEPS * DT
+    print(f"envsim RK4 (crates/vehicle example), {STEPS} steps of {DT} s ({sim_t:g} s simulated): "
+          f"loop {loop:.3f} s ({loop / STEPS * 1e9:.0f} ns/step), process wall {wall:.3f} s")
+
+    car = vn.Car("sedan", "full")
+    car.road = vn.two_track_road(car, SPEED, 0.003, 0.02)
+    y0 = np.zeros(2 * car.n)
+    rows = []
+    for method, rtol, atol in [("RK45", 1e-3, 1e-6), ("RK45", 1e-6, 1e-9), ("DOP853", 1e-10, 1e-12)]:
+        t0 = time.perf_counter()
+        sol = solve_ivp(car.rhs, (0.0, T_SCIPY), y0, method=method, rtol=rtol, atol=atol)
+        el = time.perf_counter() - t0
+        scaled = el * sim_t / T_SCIPY
+        rows.append((method, rtol, sol.nfev, el, scaled))
+        print(f"solve_ivp {method} rtol={rtol:g} atol={atol:g}: {T_SCIPY:g} s simulated in {el:.3f} s "
+              f"({sol.nfev} rhs calls), scaled to {sim_t:g} s: {scaled:.1f} s -> envsim is "
+              f"{scaled / loop:.0f}x (loop), {scaled / wall:.0f}x (process wall)")
+    print(f"load: {os.getloadavg()}")
+
+
+if __name__ == "__main__":
+    main()
