@@ -257,3 +257,27 @@ def test_rk4_equals_solve_ivp_through_lift_off_and_bottoming(runner, mf_toml, pa
         rho = car.rho0 + np.array([car.road(t)[0] for t in data[:, 0]]) - z_rim
         assert (rho > car.btm["rho"]).any(), "the bump bottoms the tyre"
     assert eq < 3e-5 and eu < 1e-4 and ef < 5e-5, (eq, eu, ef)
+
+
+@pytest.mark.parametrize("params,layout", [("sedan", "full"), ("suv", "full"), ("sedan", "half"), ("mf", "full")])
+def test_damped_modes_are_the_eigenvalues_of_the_numpy_state_matrix(runner, mf_toml, params, layout):
+    import scipy.linalg
+
+    pa = params_arg(params, mf_toml)
+    out = subprocess.run([runner, "damped", pa, layout], capture_output=True, text=True, check=True).stdout
+    rows = [line.split(",") for line in out.strip().split("\n")[1:]]
+    car = vn.Car(pa, layout)
+    lam = scipy.linalg.eig(car.jacobian(), right=False)
+    lam = lam[lam.imag >= 0]  # one of each conjugate pair (all modes here oscillate)
+    lam = lam[np.argsort(np.abs(lam))]
+    assert len(rows) == len(lam) == car.n
+    for r, lm in zip(rows, lam):
+        f, fd, zeta, re, im = (float(v) for v in r[1:6])
+        w = abs(lm)
+        assert f == pytest.approx(w / (2 * np.pi), rel=1e-7)
+        assert fd == pytest.approx(lm.imag / (2 * np.pi), rel=1e-7)
+        assert zeta == pytest.approx(-lm.real / w, rel=1e-6)
+        assert re == pytest.approx(lm.real, rel=1e-6)
+    labels = [r[0] for r in rows]
+    assert labels[:2] == ["bounce", "pitch"]
+    assert sorted(labels) == sorted(r[6] for r in rows)

@@ -6,6 +6,7 @@
 //! vehicle_run run    PARAMS LAYOUT DT T_END SPEED AMP BUMP EVERY   # CSV of the state, stdout
 //! vehicle_run linear PARAMS LAYOUT                                 # M, C, K as CSV, stdout
 //! vehicle_run time   PARAMS STEPS DT SPEED                         # seconds for STEPS RK4 steps: full car, then the quarter car
+//! vehicle_run damped PARAMS LAYOUT                                 # damped modes (and the undamped ones) as CSV
 //! vehicle_run stream PARAMS KM DT SPEED                            # full car over KM km of road made on the fly
 //! ```
 //!
@@ -165,6 +166,32 @@ fn linear(a: &[String]) -> Res<()> {
     Ok(())
 }
 
+fn damped(a: &[String]) -> Res<()> {
+    let car = Vehicle::new(
+        &params(a.get(2).ok_or("missing PARAMS")?)?,
+        layout(a.get(3).ok_or("missing LAYOUT")?)?,
+    )?;
+    let undamped = car.modes()?;
+    println!(
+        "label,freq_hz,damped_freq_hz,damping_ratio,re,im,undamped_label,undamped_freq_hz,modal_damping_ratio"
+    );
+    for (d, u) in car.damped_modes()?.iter().zip(&undamped) {
+        println!(
+            "{},{:?},{:?},{:?},{:?},{:?},{},{:?},{:?}",
+            d.label,
+            d.freq_hz,
+            d.damped_freq_hz,
+            d.damping_ratio,
+            d.re,
+            d.im,
+            u.label,
+            u.freq_hz,
+            u.damping_ratio
+        );
+    }
+    Ok(())
+}
+
 fn time(a: &[String]) -> Res<()> {
     let car = Vehicle::full(&params(a.get(2).ok_or("missing PARAMS")?)?)?;
     let (steps, dt, v) = (
@@ -307,6 +334,7 @@ fn main() -> Res<()> {
         Some("run") => run(&a),
         Some("linear") => linear(&a),
         Some("time") => time(&a),
+        Some("damped") => damped(&a),
         Some("stream") => stream(&a),
         _ => Err("usage: vehicle_run run|linear|time|stream ... (see the file's header)".into()),
     }

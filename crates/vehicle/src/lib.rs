@@ -11,7 +11,8 @@
 //! * [`VehicleParams`]: TOML (`[body]`, `[front]`, `[rear]`, `[seat]`,
 //!   `[tyre]`), presets [`VehicleParams::sedan`], [`VehicleParams::suv`].
 //! * [`Vehicle`]: the validated model; [`Vehicle::linear_system`] (`M`, `C`,
-//!   `K`), [`Vehicle::modes`] (labelled), [`Vehicle::rk4_step_limit`].
+//!   `K`), [`Vehicle::modes`] (labelled), [`Vehicle::damped_modes`] (the
+//!   eigenvalues of [`Vehicle::state_matrix`], labelled), [`Vehicle::rk4_step_limit`].
 //! * [`VehicleSim`]: RK4 or the trapezoidal rule ([`Trapezoidal`]), streaming, one [`VehicleRow`] per pushed set of
 //!   corner road samples.
 //!
@@ -24,12 +25,14 @@
 #![deny(missing_docs)]
 #![allow(clippy::needless_range_loop)]
 
+mod damped;
 mod implicit;
 mod model;
 mod modes;
 mod params;
 mod step;
 
+pub use damped::DampedMode;
 pub use implicit::Trapezoidal;
 pub use model::{Corner, Layout, MAX_CORNERS, N_DOF, SEAT, Vehicle, VehicleState, corner_dof};
 pub use modes::VehicleMode;

@@ -72,6 +72,15 @@ impl Vehicle {
     }
 
     fn label(&self, dofs: &[usize], m: &nalgebra::DMatrix<f64>, phi: &[f64]) -> String {
+        let e: Vec<f64> = (0..phi.len())
+            .map(|r| m[(r, r)] * phi[r] * phi[r])
+            .collect();
+        self.label_energy(dofs, &e, phi)
+    }
+
+    /// The label of a mode with kinetic energy `e[r]` in row `r` (over
+    /// `dofs`) and the (real) shape `phi` for the left/right phase.
+    pub(crate) fn label_energy(&self, dofs: &[usize], e: &[f64], phi: &[f64]) -> String {
         // kinetic energy per group: body coordinates, seat, (axle, chain mass)
         let mut best = (0.0, String::new());
         let mut group = |e: f64, name: String| {
@@ -81,7 +90,7 @@ impl Vehicle {
         };
         let energy = |d: usize| -> f64 {
             let r = dofs.iter().position(|&x| x == d);
-            r.map_or(0.0, |r| m[(r, r)] * phi[r] * phi[r])
+            r.map_or(0.0, |r| e[r])
         };
         let value = |d: usize| -> f64 { dofs.iter().position(|&x| x == d).map_or(0.0, |r| phi[r]) };
         group(energy(0), "bounce".into());

@@ -18,16 +18,8 @@ impl Vehicle {
     /// eigenvalues do not converge within a bounded number of sweeps is an
     /// error ([`Error::Eigen`]), never a hang.
     pub fn rk4_step_limit(&self) -> Result<f64, Error> {
-        let (m, c, k) = self.linear_system();
-        let n = m.nrows();
-        let mut a = nalgebra::DMatrix::zeros(2 * n, 2 * n);
-        for i in 0..n {
-            a[(i, n + i)] = 1.0;
-            for j in 0..n {
-                a[(n + i, j)] = -k[(i, j)] / m[(i, i)];
-                a[(n + i, n + j)] = -c[(i, j)] / m[(i, i)];
-            }
-        }
+        let a = self.state_matrix();
+        let n = a.nrows() / 2;
         if !a.iter().all(|v| v.is_finite()) {
             return Err(Error::Eigen);
         }
