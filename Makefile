@@ -66,6 +66,7 @@ compare: wheel
 	# fatigue: envsim vs rfcnt and fatpack, and the CLI's memory (benches/fatigue_compare.py)
 	ENVSIM_BIN=$(CURDIR)/target/release/envsim $(VPY) benches/fatigue_compare.py
 	$(VPY) benches/comfort_scipy.py
+	$(CARGO) build --release --locked -p envsim-vehicle --example vehicle_run && $(VPY) benches/vehicle_scipy.py
 
 study:
 	$(CARGO) run --release --locked --bin envsim -- study --out docs/study

@@ -7,8 +7,9 @@ envsim's side is the example `crates/vehicle/examples/vehicle_run.rs`
 100 s of road; the time of its stepping loop, and the wall time of the whole
 process), called from here: `envsim.vehicle_simulate` (the Python surface) is
 not timed by this script. solve_ivp runs the numpy equations on the same road
-(the same analytic formula) for `T_SCIPY` seconds from the start, and its time
-is scaled to the 100 s of the 10⁶ steps (its cost per simulated second is
+(the same analytic formula) for `T_SCIPY` seconds from the start (default 1 s,
+the bump included), at three tolerances (scipy's default rtol 1e-3, 1e-6, and
+the oracle's DOP853 at 1e-10), and its time is scaled to the 100 s of the 10⁶ steps (its cost per simulated second is
 about constant once the bump is passed: the road is stationary after).
 
     make compare      # or:
@@ -16,6 +17,7 @@ about constant once the bump is passed: the road is stationary after).
     .venv/bin/python benches/vehicle_scipy.py
 """
 
+import math
 import os
 import pathlib
 import re
@@ -36,31 +38,48 @@ SPEED = 20.0
 T_SCIPY = float(os.environ.get("T_SCIPY", "1.0"))
 
 
-def main():
-    exe = os.environ.get("ENVSIM_VEHICLE_RUN", str(ROOT / "target/release/examples/vehicle_run"))
+REPEAT = int(os.environ.get("REPEAT", "3"))
+
+
+def envsim_once(exe):
     t0 = time.perf_counter()
     out = subprocess.run([exe, "time", "sedan", str(STEPS), repr(DT), repr(SPEED)],
                          capture_output=True, text=True, check=True).stdout
     wall = time.perf_counter() - t0
-    loop = float(re.search(r"seconds=([0-9.e+-]+)", out).group(1))
-    sim_t = STEPS * DT
-    print(f"envsim RK4 (crates/vehicle example), {STEPS} steps of {DT} s ({sim_t:g} s simulated): "
-          f"loop {loop:.3f} s ({loop / STEPS * 1e9:.0f} ns/step), process wall {wall:.3f} s")
+    return float(re.search(r"seconds=([0-9.e+-]+)", out).group(1)), wall
 
+
+def main():
+    """Each side REPEAT times, interleaved; the fastest of each is reported
+    (the machine is shared: the minimum is the least disturbed)."""
+    exe = os.environ.get("ENVSIM_VEHICLE_RUN", str(ROOT / "target/release/examples/vehicle_run"))
     car = vn.Car("sedan", "full")
     car.road = vn.two_track_road(car, SPEED, 0.003, 0.02)
     y0 = np.zeros(2 * car.n)
-    rows = []
-    for method, rtol, atol in [("RK45", 1e-3, 1e-6), ("RK45", 1e-6, 1e-9), ("DOP853", 1e-10, 1e-12)]:
-        t0 = time.perf_counter()
-        sol = solve_ivp(car.rhs, (0.0, T_SCIPY), y0, method=method, rtol=rtol, atol=atol)
-        el = time.perf_counter() - t0
+    configs = [("RK45", 1e-3, 1e-6), ("RK45", 1e-6, 1e-9), ("DOP853", 1e-10, 1e-12)]
+    loops, walls = [], []
+    best = {c: (math.inf, 0) for c in configs}
+    for _ in range(REPEAT):
+        loop, wall = envsim_once(exe)
+        loops.append(loop)
+        walls.append(wall)
+        for c in configs:
+            method, rtol, atol = c
+            t0 = time.perf_counter()
+            sol = solve_ivp(car.rhs, (0.0, T_SCIPY), y0, method=method, rtol=rtol, atol=atol)
+            el = time.perf_counter() - t0
+            assert sol.status == 0
+            best[c] = min(best[c], (el, sol.nfev))
+    loop, wall = min(loops), min(walls)
+    sim_t = STEPS * DT
+    print(f"envsim RK4 (crates/vehicle example vehicle_run), {STEPS} steps of {DT} s ({sim_t:g} s simulated), "
+          f"fastest of {REPEAT}: loop {loop:.3f} s ({loop / STEPS * 1e9:.0f} ns/step), process wall {wall:.3f} s")
+    for (method, rtol, atol), (el, nfev) in best.items():
         scaled = el * sim_t / T_SCIPY
-        rows.append((method, rtol, sol.nfev, el, scaled))
         print(f"solve_ivp {method} rtol={rtol:g} atol={atol:g}: {T_SCIPY:g} s simulated in {el:.3f} s "
-              f"({sol.nfev} rhs calls), scaled to {sim_t:g} s: {scaled:.1f} s -> envsim is "
+              f"({nfev} rhs calls), scaled to {sim_t:g} s: {scaled:.1f} s -> envsim is "
               f"{scaled / loop:.0f}x (loop), {scaled / wall:.0f}x (process wall)")
-    print(f"load: {os.getloadavg()}")
+    print(f"load average: {os.getloadavg()}")
 
 
 if __name__ == "__main__":

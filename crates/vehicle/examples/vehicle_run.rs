@@ -70,6 +70,12 @@ fn params(arg: &str) -> Res<VehicleParams> {
     }
 }
 
+/// The vehicle of arguments 2 (PARAMS) and 3 (LAYOUT).
+fn car(a: &[String]) -> Res<Vehicle> {
+    let p = params(a.get(2).ok_or("missing PARAMS")?)?;
+    Ok(Vehicle::new(&p, layout(a.get(3).ok_or("missing LAYOUT")?)?)?)
+}
+
 fn layout(arg: &str) -> Res<Layout> {
     match arg {
         "full" => Ok(Layout::Full),
@@ -100,10 +106,7 @@ where
 }
 
 fn run(a: &[String]) -> Res<()> {
-    let car = Vehicle::new(
-        &params(a.get(2).ok_or("missing PARAMS")?)?,
-        layout(a.get(3).ok_or("missing LAYOUT")?)?,
-    )?;
+    let car = car(a)?;
     let (dt, t_end, v) = (
         arg::<f64>(a, 4, "DT")?,
         arg::<f64>(a, 5, "T_END")?,
@@ -148,10 +151,7 @@ fn run(a: &[String]) -> Res<()> {
 }
 
 fn linear(a: &[String]) -> Res<()> {
-    let car = Vehicle::new(
-        &params(a.get(2).ok_or("missing PARAMS")?)?,
-        layout(a.get(3).ok_or("missing LAYOUT")?)?,
-    )?;
+    let car = car(a)?;
     let (m, c, k) = car.linear_system();
     let names: Vec<String> = car.active_dofs().iter().map(|&d| car.dof_name(d)).collect();
     println!("matrix,row,{}", names.join(","));
@@ -167,10 +167,7 @@ fn linear(a: &[String]) -> Res<()> {
 }
 
 fn damped(a: &[String]) -> Res<()> {
-    let car = Vehicle::new(
-        &params(a.get(2).ok_or("missing PARAMS")?)?,
-        layout(a.get(3).ok_or("missing LAYOUT")?)?,
-    )?;
+    let car = car(a)?;
     let undamped = car.modes()?;
     println!(
         "label,freq_hz,damped_freq_hz,damping_ratio,re,im,undamped_label,undamped_freq_hz,modal_damping_ratio"
