@@ -17,6 +17,7 @@ about constant once the bump is passed: the road is stationary after).
     .venv/bin/python benches/vehicle_scipy.py
 """
 
+import io
 import math
 import os
 import pathlib
@@ -70,15 +71,31 @@ def main():
             el = time.perf_counter() - t0
             assert sol.status == 0
             best[c] = min(best[c], (el, sol.nfev))
+    # accuracy on the same 1 s against the oracle's solution (DOP853 at rtol 1e-10), every 1 ms:
+    # the largest error of any coordinate relative to that coordinate's peak
+    every = int(round(1e-3 / DT))
+    out = subprocess.run([exe, "run", "sedan", "full", repr(DT), repr(T_SCIPY), repr(SPEED), "0.003", "0.02",
+                          str(every)], capture_output=True, text=True, check=True).stdout
+    rust = np.loadtxt(io.StringIO(out), delimiter=",", skiprows=1)
+    t_eval = rust[:, 0]
+    n = car.n
+    sols = {c: solve_ivp(car.rhs, (0.0, t_eval[-1]), y0, method=c[0], rtol=c[1], atol=c[2], t_eval=t_eval).y.T[:, :n]
+            for c in configs}
+    ref = sols[configs[-1]]
+    peak = np.abs(ref).max(axis=0)
+    acc = {c: (np.abs(v - ref).max(axis=0) / peak).max() for c, v in sols.items() if c != configs[-1]}
+    acc["envsim"] = (np.abs(rust[:, 1 : 1 + n] - ref).max(axis=0) / peak).max()
     loop, wall = min(loops), min(walls)
     sim_t = STEPS * DT
     print(f"envsim RK4 (crates/vehicle example vehicle_run), {STEPS} steps of {DT} s ({sim_t:g} s simulated), "
-          f"fastest of {REPEAT}: loop {loop:.3f} s ({loop / STEPS * 1e9:.0f} ns/step), process wall {wall:.3f} s")
+          f"fastest of {REPEAT}: loop {loop:.3f} s ({loop / STEPS * 1e9:.0f} ns/step), process wall {wall:.3f} s; "
+          f"error {acc['envsim']:.1e} of the peaks")
     for (method, rtol, atol), (el, nfev) in best.items():
         scaled = el * sim_t / T_SCIPY
         print(f"solve_ivp {method} rtol={rtol:g} atol={atol:g}: {T_SCIPY:g} s simulated in {el:.3f} s "
               f"({nfev} rhs calls), scaled to {sim_t:g} s: {scaled:.1f} s -> envsim is "
-              f"{scaled / loop:.0f}x (loop), {scaled / wall:.0f}x (process wall)")
+              f"{scaled / loop:.0f}x (loop), {scaled / wall:.0f}x (process wall)"
+              + (f"; error {acc[(method, rtol, atol)]:.1e} of the peaks" if (method, rtol, atol) in acc else "; the reference"))
     print(f"load average: {os.getloadavg()}")
 
 
