@@ -73,7 +73,10 @@ fn params(arg: &str) -> Res<VehicleParams> {
 /// The vehicle of arguments 2 (PARAMS) and 3 (LAYOUT).
 fn car(a: &[String]) -> Res<Vehicle> {
     let p = params(a.get(2).ok_or("missing PARAMS")?)?;
-    Ok(Vehicle::new(&p, layout(a.get(3).ok_or("missing LAYOUT")?)?)?)
+    Ok(Vehicle::new(
+        &p,
+        layout(a.get(3).ok_or("missing LAYOUT")?)?,
+    )?)
 }
 
 fn layout(arg: &str) -> Res<Layout> {
