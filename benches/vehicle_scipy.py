@@ -5,8 +5,8 @@ scipy.integrate.solve_ivp on the same equations in numpy
 envsim's side is the example `crates/vehicle/examples/vehicle_run.rs`
 (`vehicle_run time sedan 1000000 1e-4 20`: the sedan at 20 m/s, dt = 0.1 ms,
 100 s of road; the time of its stepping loop, and the wall time of the whole
-process), called from here: `envsim.vehicle_simulate` (the Python surface) is
-not timed by this script. solve_ivp runs the numpy equations on the same road
+process), called from here; `envsim.vehicle_simulate` (the Python surface) is
+timed too when the installed envsim has it (its envelope included). solve_ivp runs the numpy equations on the same road
 (the same analytic formula) for `T_SCIPY` seconds from the start (default 1 s,
 the bump included), at three tolerances (scipy's default rtol 1e-3, 1e-6, and
 the oracle's DOP853 at 1e-10), and its time is scaled to the 100 s of the 10⁶ steps (its cost per simulated second is
@@ -96,7 +96,30 @@ def main():
               f"({nfev} rhs calls), scaled to {sim_t:g} s: {scaled:.1f} s -> envsim is "
               f"{scaled / loop:.0f}x (loop), {scaled / wall:.0f}x (process wall)"
               + (f"; error {acc[(method, rtol, atol)]:.1e} of the peaks" if (method, rtol, atol) in acc else "; the reference"))
+    python_side(loop)
     print(f"load average: {os.getloadavg()}")
+
+
+def python_side(loop):
+    """envsim.vehicle_simulate on the same two tracks (x, z_left, z_right),
+    when the installed envsim has it: the whole call (the envelope of each
+    wheel path and the car), per output row, against the example's loop."""
+    try:
+        import envsim
+    except ImportError:
+        envsim = None
+    if envsim is None or not hasattr(envsim, "vehicle_simulate"):
+        print("envsim.vehicle_simulate: not in the installed envsim; not timed")
+        return
+    x = np.arange(STEPS + 2000) * SPEED * DT
+    zl, _ = vn.road_profile(x, 0.0, 0.003, 0.02)
+    zr, _ = vn.road_profile(x, 1.0, 0.003, 0.02)
+    t0 = time.perf_counter()
+    out = envsim.vehicle_simulate((x, zl, zr), preset="sedan", speed=SPEED, model="scp")
+    el = time.perf_counter() - t0
+    rows = len(out["t"])
+    print(f"envsim.vehicle_simulate (model scp, envelope included): {rows} rows in {el:.3f} s "
+          f"({el / rows * 1e9:.0f} ns/row; the example's loop {loop / STEPS * 1e9:.0f} ns/step)")
 
 
 if __name__ == "__main__":
