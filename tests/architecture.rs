@@ -199,11 +199,19 @@ fn subcommands() -> BTreeSet<String> {
         .filter_map(|l| l.trim().strip_prefix("Command::"))
         .filter_map(|l| l.split("=>").nth(1))
         .filter_map(|call| {
+            // The module of the last `module::function(` call on the line:
+            // `filter::run(a)`, or `spacing(&a.road, filter::run(a))`.
             let call = call.trim();
-            let (m, _) = call.split_once("::")?;
-            m.chars()
-                .all(|c| c.is_ascii_lowercase() || c == '_' || c.is_ascii_digit())
-                .then(|| m.to_string())
+            let (head, _) = call.rsplit_once("::")?;
+            let m: String = head
+                .chars()
+                .rev()
+                .take_while(|c| c.is_ascii_lowercase() || *c == '_' || c.is_ascii_digit())
+                .collect::<Vec<_>>()
+                .into_iter()
+                .rev()
+                .collect();
+            (!m.is_empty()).then_some(m)
         })
         .filter(|m| m != "clap_complete" && m != "io")
         .collect()
