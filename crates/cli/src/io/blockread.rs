@@ -4,11 +4,11 @@
 //! The file is read in the chunks the serial reader's line-length guard sees
 //! (the same offsets, so a line too long is reported where it would be);
 //! the bytes are cut into blocks at their last `\n` and each block is parsed
-//! by its own csv reader on the rayon pool, its `\r` alone made `\n` first
-//! (as `io::lines` does for the serial reader). A block's line numbers come
-//! from the line breaks counted before it, and each record's line is found
-//! from where it ends (`io::lines::record_line`), so every record names its
-//! own line, as in the serial path. The blocks are taken in file order: the
+//! by its own record splitter (`io::records`, the serial reader's) on the
+//! rayon pool, its `\r` alone made `\n` first (as `io::lines` does for the
+//! serial reader). A block's line numbers come from the line breaks counted
+//! before it, and the splitter gives each record its own line within the
+//! block, so every record names its line, as in the serial path. The blocks are taken in file order: the
 //! first error in the file wins, in the serial reader's words. A block
 //! holding a quote (a field may then span lines), a file without `\n` (lines
 //! ending in `\r` alone) or a read error hands the rest of the input to one
@@ -22,12 +22,15 @@ use csv::ByteRecord;
 use indicatif::ProgressBar;
 use rayon::prelude::*;
 
-use super::lines::{Track, comment_at_end, lone_cr_to_lf, record_line};
+use super::lines::{Track, lone_cr_to_lf};
 use super::profile::{Row, RowSpec, check_spacing};
 use super::record::{RecordCtx, Resume};
+use super::records::Records;
 use super::table::{CSV_BUF, LineGuard, MAX_LINE, csv_builder};
 
 const CHUNK: u64 = CSV_BUF as u64;
+/// Bytes the record splitter of one block takes at a time.
+const BLOCK_BUF: usize = 1 << 16;
 
 /// The file read chunk by chunk at the serial reader's offsets, each chunk
 /// through its line-length guard.
@@ -166,7 +169,9 @@ impl Parse<'_> {
     /// `\n`), checked as the serial reader checks them; the spacing of the
     /// first row is checked by the caller.
     fn block(&self, bytes: &[u8], line0: u64) -> Parsed {
-        let mut rdr = csv_builder(self.ctx.delimiter).from_reader(bytes);
+        // The serial reader's record splitter (`io::records`): the same
+        // records and lines as the csv reader (a block holds no quote).
+        let mut rdr = Records::new(Track::new(bytes, BLOCK_BUF), self.ctx.delimiter, BLOCK_BUF);
         let cap = bytes.len() / 16;
         let mut p = Parsed {
             xs: Vec::with_capacity(cap),
@@ -178,23 +183,15 @@ impl Parse<'_> {
         let mut rec = ByteRecord::new();
         loop {
             let first = p.last.is_none();
-            let r = rdr
-                .read_byte_record(&mut rec)
-                .map_err(|e| self.ctx.csv_error(e, line0));
-            match r {
-                Ok(true) => {}
-                Ok(false) => break,
+            // (reading a slice cannot fail)
+            let line = match rdr.read(&mut rec) {
+                Ok(Some(line)) => line0 - 1 + line,
+                Ok(None) => break,
                 Err(e) => {
-                    p.err = Some(e);
+                    p.err = Some(anyhow!("{}: {e}", self.ctx.name));
                     break;
                 }
-            }
-            let pos = rdr.position();
-            let last = pos.byte().checked_sub(1).map(|i| bytes[i as usize]);
-            if comment_at_end(last, &rec) {
-                break;
-            }
-            let line = line0 - 1 + record_line(pos.line(), last, &rec);
+            };
             let row = self
                 .ctx
                 .check_width(&rec, line)
