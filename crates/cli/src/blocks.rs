@@ -1,5 +1,6 @@
-//! `envsim filter --threads N` (N > 1): the profile in blocks, filtered in
-//! parallel, written in order.
+//! `envsim filter --threads N` (N > 1, and N = 1 for a regular file with a
+//! kernel, RWF or DEC): the profile in blocks, filtered in parallel, written
+//! in order (one thread: in turn).
 //!
 //! A regular CSV file is read in byte blocks parsed on the rayon pool
 //! (`io::blockread`: the serial reader's lines, checks and first error); other
@@ -185,6 +186,12 @@ pub fn filter_blocks(
         eof: false,
     };
     match reader.blocks(threads, block)? {
+        Some(mut rows) if threads == 1 => {
+            // One thread: read, filter and write in turn.
+            while let Some(blocks) = b.next(|xs, zs, want| rows.fill(&pool, xs, zs, want))? {
+                write(&mut out, blocks)?;
+            }
+        }
         Some(mut rows) => {
             // The batch before is written here while the pool reads and
             // filters the next one; a write error is about earlier rows, so

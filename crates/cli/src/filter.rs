@@ -64,6 +64,7 @@ pub struct FilterArgs {
     /// Threads: N > 1 reads ahead N blocks, filters them in parallel (each with
     /// the window's halo of its neighbours) and writes them in order; the
     /// output is byte-identical to --threads 1, which streams row by row
+    /// (RWF and DEC on a regular file: block by block, on one thread)
     /// [default: all cores for a regular file; 1 for standard input and
     /// pipes, where rows leave as soon as they are known].
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
@@ -153,7 +154,10 @@ pub fn run(args: FilterArgs) -> Result<()> {
         None if input_is_file => std::thread::available_parallelism().map_or(1, |n| n.get()),
         None => 1,
     };
-    if threads > 1 && args.plot.plot.is_none() {
+    // A regular file with a kernel (RWF, DEC) goes in blocks even on one
+    // thread: the batch dilation costs a fraction of the stream's per sample.
+    let in_blocks = threads > 1 || (input_is_file && env.half_width() > 0);
+    if in_blocks && args.plot.plot.is_none() {
         return crate::blocks::filter_blocks(&env, &mut reader, out, threads, args.block as usize);
     }
     let mut cols = args.plot.plot.is_some().then(Columns::default);
