@@ -3,7 +3,7 @@
 //! writes the same road) and the benchmarks (`benches/vehicle_scipy.py`).
 //!
 //! ```text
-//! vehicle_run run    PARAMS LAYOUT DT T_END SPEED AMP BUMP EVERY   # CSV of the state, stdout
+//! vehicle_run run    PARAMS LAYOUT DT T_END SPEED AMP BUMP EVERY [rk4|implicit]  # CSV of the state, stdout
 //! vehicle_run linear PARAMS LAYOUT                                 # M, C, K as CSV, stdout
 //! vehicle_run time   PARAMS STEPS DT SPEED                         # seconds for STEPS RK4 steps: full car, then the quarter car
 //! vehicle_run damped PARAMS LAYOUT                                 # damped modes (and the undamped ones) as CSV
@@ -130,7 +130,11 @@ fn run(a: &[String]) -> Res<()> {
     head.extend(car.corners().iter().map(|c| format!("fz_{}", c.name)));
     writeln!(out, "{}", head.join(","))?;
     let steps = (t_end / dt).round() as usize;
-    let mut sim = VehicleSim::new(car, dt)?;
+    let mut sim = match a.get(10).map(String::as_str) {
+        None | Some("rk4") => VehicleSim::new(car, dt)?,
+        Some("implicit") => VehicleSim::implicit(car, dt)?,
+        Some(other) => return Err(format!("integrator {other:?}: rk4 or implicit").into()),
+    };
     let mut s = [RoadSample::default(); 4];
     for k in 0..=steps {
         samples(sim.vehicle(), k as f64 * dt, v, amp, bump, &mut s);

@@ -1,7 +1,7 @@
 //! The trapezoidal rule (implicit, A-stable) on the whole vehicle.
 
 use envsim_ringmodel::{CornerForces, RoadSample};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVectorViewMut};
 
 use crate::Error;
 use crate::model::{MAX_CORNERS, N_DOF, Vehicle, VehicleState};
@@ -68,14 +68,18 @@ impl Trapezoidal {
             u[d] = u0[d] + h * a0[d];
         }
         let mut a1 = [0.0; N_DOF];
+        // the residual and the Newton correction, on the stack (no allocation per step)
+        let mut buf = [0.0; 2 * N_DOF];
         for _ in 0..100 {
             v.accel(&q, &u, &r1, &mut a1, &mut f);
-            let mut r = DVector::zeros(2 * n);
             for (i, &d) in self.dofs.iter().enumerate() {
-                r[i] = q[d] - q0[d] - 0.5 * h * (u0[d] + u[d]);
-                r[n + i] = u[d] - u0[d] - 0.5 * h * (a0[d] + a1[d]);
+                buf[i] = q[d] - q0[d] - 0.5 * h * (u0[d] + u[d]);
+                buf[n + i] = u[d] - u0[d] - 0.5 * h * (a0[d] + a1[d]);
             }
-            let dx = self.lu.solve(&r).ok_or(Error::Eigen)?;
+            let mut dx = DVectorViewMut::from_slice(&mut buf[..2 * n], 2 * n);
+            if !self.lu.solve_mut(&mut dx) {
+                return Err(Error::Eigen);
+            }
             let mut big: f64 = 0.0;
             let mut scale: f64 = 1e-3;
             for (i, &d) in self.dofs.iter().enumerate() {
