@@ -106,10 +106,11 @@ def params_arg(name, mf_toml):
     return mf_toml if name == "mf" else name
 
 
-def rust_run(runner, params, layout, dt, t_end, amp, bump):
+def rust_run(runner, params, layout, dt, t_end, amp, bump, integrator="rk4"):
     every = int(round(1e-3 / dt))
     out = subprocess.run(
-        [runner, "run", params, layout, repr(dt), repr(t_end), repr(SPEED), repr(amp), repr(bump), str(every)],
+        [runner, "run", params, layout, repr(dt), repr(t_end), repr(SPEED), repr(amp), repr(bump), str(every),
+         integrator],
         capture_output=True, text=True, check=True,
     ).stdout
     head = out.split("\n", 1)[0].split(",")
@@ -212,25 +213,29 @@ def errors(car, data, y_ref, dt):
     return rel(q, y_ref[:, :n]), rel(u, y_ref[:, n:]), rel(fz, fz_ref), fz
 
 
-@pytest.mark.parametrize("params,layout", [("sedan", "full"), ("mf", "full"), ("mf", "half")])
-def test_rk4_equals_solve_ivp_in_contact(runner, mf_toml, params, layout):
+@pytest.mark.parametrize("params,layout,integrator", [
+    ("sedan", "full", "rk4"), ("mf", "full", "rk4"), ("mf", "half", "rk4"),
+    ("sedan", "full", "implicit"), ("mf", "full", "implicit"),
+])
+def test_rk4_and_trapezoidal_equal_solve_ivp_in_contact(runner, mf_toml, params, layout, integrator):
     """A 3 mm two-sine road on both tracks: every wheel stays on the road.
-    envsim's error is its road's linear interpolation over a step, O(dt²):
-    halving the step quarters it."""
+    envsim's error is O(dt²) (RK4: its road's linear interpolation over a
+    step; the trapezoidal rule: its own order): halving the step quarters it."""
     pa = params_arg(params, mf_toml)
     car = vn.Car(pa, layout)
     car.road = vn.two_track_road(car, SPEED, 0.003, 0.0)
     res = {}
     for dt in (2e-5, 1e-5):
-        head, data = rust_run(runner, pa, layout, dt, 0.35, 0.003, 0.0)
+        head, data = rust_run(runner, pa, layout, dt, 0.35, 0.003, 0.0, integrator)
         assert head[1 : 1 + car.n] == [f"q_{nm}" for nm in car.dof_names()]
         if dt == 2e-5:
             y_ref = reference(car, data[:, 0])
         res[dt] = errors(car, data, y_ref, dt)
     eq, eu, ef, fz = res[1e-5]
-    print(params, layout, "in contact", {k: v[:3] for k, v in res.items()})
+    print(params, layout, integrator, "in contact", {k: v[:3] for k, v in res.items()})
     assert fz.min() > 1000.0  # in contact throughout
-    assert eq < 1e-6 and eu < 2e-6 and ef < 1e-6, res[1e-5][:3]
+    tol_q, tol_u = (1e-6, 2e-6) if integrator == "rk4" else (3e-6, 3e-6)
+    assert eq < tol_q and eu < tol_u and ef < 1e-6, res[1e-5][:3]
     for k in range(3):
         ratio = res[2e-5][k] / res[1e-5][k]
         assert 3.5 < ratio < 4.5, (k, ratio)
