@@ -96,11 +96,11 @@ def main():
               f"({nfev} rhs calls), scaled to {sim_t:g} s: {scaled:.1f} s -> envsim is "
               f"{scaled / loop:.0f}x (loop), {scaled / wall:.0f}x (process wall)"
               + (f"; error {acc[(method, rtol, atol)]:.1e} of the peaks" if (method, rtol, atol) in acc else "; the reference"))
-    python_side(loop)
+    python_side(loop, {c: el * sim_t / T_SCIPY for c, (el, _) in best.items()})
     print(f"load average: {os.getloadavg()}")
 
 
-def python_side(loop):
+def python_side(loop, scipy_scaled):
     """envsim.vehicle_simulate on the same two tracks (x, z_left, z_right),
     when the installed envsim has it: the whole call (the envelope of each
     wheel path and the car), per output row, against the example's loop."""
@@ -114,12 +114,18 @@ def python_side(loop):
     x = np.arange(STEPS + 2000) * SPEED * DT
     zl, _ = vn.road_profile(x, 0.0, 0.003, 0.02)
     zr, _ = vn.road_profile(x, 1.0, 0.003, 0.02)
-    t0 = time.perf_counter()
-    out = envsim.vehicle_simulate((x, zl, zr), preset="sedan", speed=SPEED, model="scp")
-    el = time.perf_counter() - t0
+    times = []
+    for _ in range(REPEAT):
+        t0 = time.perf_counter()
+        out = envsim.vehicle_simulate((x, zl, zr), preset="sedan", speed=SPEED, model="scp")
+        times.append(time.perf_counter() - t0)
+    el = min(times)
     rows = len(out["t"])
-    print(f"envsim.vehicle_simulate (model scp, envelope included): {rows} rows in {el:.3f} s "
-          f"({el / rows * 1e9:.0f} ns/row; the example's loop {loop / STEPS * 1e9:.0f} ns/step)")
+    # the scipy times are for STEPS steps' simulated time; scale to this call's rows
+    ratios = ", ".join(f"{m} rtol {r:g}: {t * rows / STEPS / el:.0f}x" for (m, r, _), t in scipy_scaled.items())
+    print(f"envsim.vehicle_simulate (model scp, envelope included), fastest of {REPEAT}: {rows} rows in {el:.3f} s "
+          f"({el / rows * 1e9:.0f} ns/row; the example's loop {loop / STEPS * 1e9:.0f} ns/step); "
+          f"faster than solve_ivp by {ratios}")
 
 
 if __name__ == "__main__":
