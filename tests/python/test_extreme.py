@@ -123,6 +123,7 @@ BASES = {
                (envsim.damage, (sig,), dict(k=5.0, sd=1.0, nd=1e6, mean_correction="goodman", su=100.0,
                                             del_m=3.0, del_n=1e6), [])],
     "damage_equivalent_load": [(envsim.damage_equivalent_load, (sig,), dict(m=3.0, n_ref=1e6), [])],
+    "level_crossings": [(envsim.level_crossings, (sig,), dict(classes=(40, 1.0, -20.0)), [])],
     "comfort": [(envsim.comfort, (acc,), dict(fs=256.0), [])],
     "weight": [(envsim.weight, (acc,), dict(fs=256.0), [])],
     "weighting_response": [(envsim.weighting_response, ("Wk",), dict(f=10.0), [])],
