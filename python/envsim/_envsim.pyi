@@ -20,6 +20,17 @@ class _TyreOptions(TypedDict, total=False):
     contact_length: str
     zeta: float
 
+class _SimulateEnvelopeOptions(TypedDict, total=False):
+    """The envelope keywords of ``simulate`` (with ``model``; a typo is a type error)."""
+
+    radius: float
+    contact_length: str
+    zeta: float
+    a_e: float
+    b_e: float
+    c_e: float
+    l_s: float
+
 class _CamOptions(TypedDict, total=False):
     """The cam keywords of ``filter_3d``."""
 
@@ -69,6 +80,9 @@ __all__ = [
     "tandem_cam",
     "third_octave_bands",
     "tyre_params",
+    "vehicle_modes",
+    "vehicle_params",
+    "vehicle_simulate",
     "weight",
     "weighting_response",
     "weighting_sos",
@@ -157,6 +171,8 @@ def simulate(
     dynamic_contact: bool = False,
     in_plane: bool = False,
     in_plane_options: dict[str, _Any] | None = None,
+    load: float | None = None,
+    **envelope_options: Unpack[_SimulateEnvelopeOptions],
 ) -> dict[str, npt.NDArray[np.float64]]:
     """Rigid-ring tyre response to the effective road ``w`` (m, every ``dx`` m) at
     ``speed`` (m/s), or to a raw road enveloped with ``model`` ("scp", "rwf",
@@ -167,7 +183,10 @@ def simulate(
     extra keys fx, f_axle_x, x_b, theta_b, omega, slip, r_e (x_hub with an axle
     compliance); ``in_plane_options``: slip_model ("linear"/"mf"), rolling_radius
     ("mf"/"constant"), quarter_car, axle_compliance, axle_k, axle_c (as the CLI's
-    --slip-model, --rolling-radius, --quarter-car, --axle-compliance, --axle-k, --axle-c)."""
+    --slip-model, --rolling-radius, --quarter-car, --axle-compliance, --axle-k, --axle-c).
+    ``load``: the static wheel load of a fixed-axle tyre, N (--load; also the paper
+    cam's); with ``model``, ``radius``, ``contact_length``, ``zeta``, ``a_e``, ``b_e``,
+    ``c_e``, ``l_s`` as the CLI's --radius, --contact-length, ... --l-s."""
 
 def modes(
     params: str | _os.PathLike[str] | dict[str, _Any] | None = None,
@@ -510,3 +529,44 @@ def comfort(x: npt.ArrayLike, fs: float, weighting: str = "Wk", tau: float = 1.0
     """ISO 2631-1 metrics of ``x`` (m/s²): the keys of ``envsim comfort --json``."""
 
 # --- comfort: end ---
+
+# --- vehicle: begin ---
+def vehicle_simulate(
+    road: str
+    | _os.PathLike[str]
+    | tuple[npt.ArrayLike, npt.ArrayLike, npt.ArrayLike]
+    | list[npt.ArrayLike],
+    *,
+    preset: str | None = None,
+    params: str | _os.PathLike[str] | dict[str, _Any] | None = None,
+    speed: float,
+    model: str = "dec",
+    v: float = 0.0,
+    tir: str | _os.PathLike[str] | None = None,
+    integrator: str = "rk4",
+    dt: float | None = None,
+    slope: str = "central",
+    track_width: float | None = None,
+    seat: bool = False,
+) -> dict[str, npt.NDArray[np.float64]]:
+    """The full car on ``road`` at ``speed`` (m/s): an OpenCRG path (wheels at
+    ``v ± T/2``, each path through ``model`` "scp"/"rwf"/"dec" or "dec3d") or
+    ``(x, z_left, z_right)`` arrays; the car from ``preset`` or ``params``
+    (TOML path or dict); keys t, x, z_body, theta, phi, a_body, a_seat, fz_*,
+    travel_*, deflection_*, w_* (fl, fr, rl, rr)."""
+
+def vehicle_modes(
+    *,
+    preset: str | None = None,
+    params: str | _os.PathLike[str] | dict[str, _Any] | None = None,
+    tir: str | _os.PathLike[str] | None = None,
+    track_width: float | None = None,
+    seat: bool = False,
+) -> dict[str, _Any]:
+    """Modes of the linearised full car: ``label`` (list of str), ``freq_hz`` and
+    ``damping_ratio`` (arrays), lowest first."""
+
+def vehicle_params(preset: str = "sedan") -> dict[str, _Any]:
+    """A car preset as a dict with the TOML's structure (``vehicle params``)."""
+
+# --- vehicle: end ---

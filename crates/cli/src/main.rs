@@ -8,6 +8,7 @@ mod comfort;
 mod dec3d;
 mod fatigue;
 mod filter;
+mod fmu;
 mod info;
 mod io;
 mod iri;
@@ -18,6 +19,7 @@ mod road;
 mod simulate;
 mod spectral;
 mod study;
+mod vehicle;
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -95,6 +97,10 @@ enum Command {
     Comfort(comfort::ComfortArgs),
     /// Frequency-weighted acceleration (ISO 8041-1 Wk, Wd, Wf, ...), streamed.
     Weight(comfort::WeightArgs),
+    /// Pack the tyre on a road as an FMI 2.0 co-simulation FMU.
+    Fmu(fmu::FmuArgs),
+    /// The full car (half/full car ride model) on a road: simulate, modes, params.
+    Vehicle(vehicle::VehicleArgs),
     /// Print a shell completion script.
     #[command(after_long_help = COMPLETIONS_EXAMPLES)]
     Completions {
@@ -134,21 +140,27 @@ fn is_broken_pipe(err: &anyhow::Error) -> bool {
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
+    // A spacing the command line set and a library refused: exit 2 (one rule).
+    let spacing = |road: &io::RoadInput, r: anyhow::Result<()>| {
+        r.map_err(|e| args::grid::spacing_refused(road, e))
+    };
     match cli.command {
-        Command::Filter(a) => filter::run(a),
-        Command::Simulate(a) => simulate::run(a),
+        Command::Filter(a) => spacing(&a.road.clone(), filter::run(a)),
+        Command::Simulate(a) => spacing(&a.road.clone(), simulate::run(a)),
         Command::Modes(a) => ring::run_modes(a),
         Command::Params(a) => ring::run_params(a),
         Command::Psd(a) => spectral::run_psd(a),
         Command::Road(a) => road::run_road(a),
-        Command::Classify(a) => spectral::run_classify(a),
-        Command::Iri(a) => iri::run_iri(a),
+        Command::Classify(a) => spacing(&a.road.clone(), spectral::run_classify(a)),
+        Command::Iri(a) => spacing(&a.road.clone(), iri::run_iri(a)),
         Command::Study(a) => study::run_study(a),
         Command::Info(a) => info::run(a),
         Command::Rainflow(a) => fatigue::run_rainflow(a),
         Command::Damage(a) => fatigue::run_damage(a),
         Command::Comfort(a) => comfort::run_comfort(a),
         Command::Weight(a) => comfort::run_weight(a),
+        Command::Fmu(a) => fmu::run(a),
+        Command::Vehicle(a) => vehicle::run(a),
         Command::Completions { shell } => {
             // Generated into memory: clap_complete panics on a write error.
             let mut cmd = Cli::command();
@@ -162,7 +174,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
 }
 
 /// How one error of the chain is reported.
-enum Verdict {
+pub(crate) enum Verdict {
     /// A usage error (exit 2) in the CLI's words: this message alone.
     Usage(String),
     /// A data or runtime error (exit 1): the chain's message, with a hint.
@@ -200,6 +212,16 @@ fn verdict(e: &(dyn std::error::Error + 'static)) -> Option<Verdict> {
             setup::Error::Ring(e) => ring_verdict(e),
             _ => Verdict::Data(None),
         });
+    }
+    if let Some(e) = e.downcast_ref::<envsim::car::Error>() {
+        return Some(vehicle::verdict(e).unwrap_or_else(|| match e {
+            envsim::car::Error::Setup(e) => verdict(e).unwrap_or(Verdict::Data(None)),
+            envsim::car::Error::Envelope(e) => envelope_verdict(e),
+            _ => Verdict::Data(None),
+        }));
+    }
+    if let Some(e) = e.downcast_ref::<envsim::vehicle::Error>() {
+        return Some(vehicle::verdict_vehicle(e));
     }
     if let Some(e) = e.downcast_ref::<pipeline::Error>() {
         return Some(match e {
