@@ -15,7 +15,7 @@ const FMU_EXAMPLES: &str = "\
 Examples:
   envsim fmu --road examples/data/road.csv --model dec \\
     --tir examples/data/tno_205_60r15.tir -o out-tyre.fmu
-  envsim fmu --road examples/data/belgian_block.crg --v 0.5 --model rwf \\
+  envsim fmu --road examples/data/belgian_block.crg --v 0.5 --model dec3d \\
     --preset tno-205-60-r15 -o out-belgian.fmu
   envsim fmu --road examples/data/road.rdf --model scp \\
     --params examples/data/tno-205-60-r15.toml -o out-rdf.fmu
@@ -37,6 +37,8 @@ pub enum FmuModel {
     Rwf,
     /// Double elliptical cam.
     Dec,
+    /// Tandem cams across the tyre's width (a .crg grid road).
+    Dec3d,
 }
 
 /// Arguments of `envsim fmu`.
@@ -131,6 +133,7 @@ pub fn run(a: FmuArgs) -> Result<()> {
         FmuModel::Scp => "scp",
         FmuModel::Rwf => "rwf",
         FmuModel::Dec => "dec",
+        FmuModel::Dec3d => "dec3d",
     };
     let mut resources = Vec::new();
     let mut pack = |path: &str| -> Result<String> {

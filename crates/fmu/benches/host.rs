@@ -7,6 +7,10 @@
 //! cargo bench -p envsim-fmu --bench host
 //! ```
 
+// A host of the C API calls the `fmi2*` functions with raw pointers, as a
+// multibody tool does: that needs `unsafe` (each block says why it is sound).
+#![allow(unsafe_code)]
+
 use std::ffi::{CString, c_void};
 use std::time::Instant;
 

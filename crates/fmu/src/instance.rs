@@ -9,7 +9,7 @@ use envsim::setup::{RoadKind, SimulationSpec, Tyre, TyreSource};
 use envsim_ringmodel::{AxleMotion, AxleRk4, Integrator, MAX_MASSES, Model, RoadSample, State};
 
 use crate::Error;
-use crate::road::{EffectiveRoad, read_profile};
+use crate::road::{EffectiveRoad, grid_road, read_profile};
 use crate::vars::{Causality, Kind, Start, VARIABLES, Value, index};
 
 const ROAD: usize = index("road");
@@ -244,14 +244,26 @@ impl Instance {
             "scp" => ModelKind::Scp,
             "rwf" => ModelKind::Rwf,
             "dec" => ModelKind::Dec,
+            "dec3d" => ModelKind::Dec3d,
             other => {
                 return Err(Error::Parameter {
                     name: "model",
-                    reason: format!(
-                        "{other:?} is not an envelope model of the FMU (scp, rwf, dec; dec3d is not available here)"
-                    ),
+                    reason: format!("{other:?} is not an envelope model (scp, rwf, dec, dec3d)"),
                 });
             }
+        };
+        let road = if model == ModelKind::Dec3d {
+            if !self.string(ROAD).to_ascii_lowercase().ends_with(".crg") {
+                return Err(Error::Parameter {
+                    name: "model",
+                    reason: "dec3d needs a grid road (.crg)".into(),
+                });
+            }
+            RoadKind::Grid {
+                v: self.real(V_LATERAL),
+            }
+        } else {
+            RoadKind::Raw
         };
         let integrator = match self.string(INTEGRATOR) {
             "rk4" => Integrator::Rk4,
@@ -284,7 +296,7 @@ impl Instance {
         Ok(SimulationSpec {
             tyre,
             envelope: Some(EnvelopeSpec::new(model)),
-            road: RoadKind::Raw,
+            road,
             // the spec's speed is the run's; the contact law's speed is vx
             // at initialisation (1 m/s standing in for a host at rest)
             speed: if vx.abs() > 0.0 { vx.abs() } else { 1.0 },
@@ -315,12 +327,24 @@ impl Instance {
         let Tyre::Vertical(params) = &resolved.tyre else {
             unreachable!("in_plane is refused above")
         };
-        let profile = read_profile(&path, v)?;
-        envsim::pipeline::enough_samples(profile.z.len()).map_err(envsim::setup::Error::from)?;
         let env = resolved
-            .envelope(profile.dx)?
-            .expect("a raw road has an envelope");
-        let f = env.apply(&profile.z)?;
+            .envelope
+            .as_ref()
+            .expect("a raw or grid road has an envelope");
+        let road = if let RoadKind::Grid { v } = resolved.road {
+            grid_road(&path, v, env)?
+        } else {
+            let profile = read_profile(&path, v)?;
+            let f = env.resolve(profile.dx)?.apply(&profile.z)?;
+            EffectiveRoad {
+                path,
+                x0: profile.x0,
+                dx: profile.dx,
+                w: f.w,
+                beta: f.beta,
+            }
+        };
+        envsim::pipeline::enough_samples(road.w.len()).map_err(envsim::setup::Error::from)?;
         let model = Model::new(params)?.at_speed(self.real(VX).abs());
         if !model.has_top_link() {
             return Err(Error::Parameter {
@@ -334,13 +358,7 @@ impl Instance {
         let r0 = resolved.envelope.as_ref().map_or(0.0, |e| e.tyre.r0);
         let physics = Physics {
             model,
-            road: EffectiveRoad {
-                path,
-                x0: profile.x0,
-                dx: profile.dx,
-                w: f.w,
-                beta: f.beta,
-            },
+            road,
             limit,
             rk4: Some(rk4),
             w_ref: 0.0,

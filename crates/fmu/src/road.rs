@@ -135,6 +135,42 @@ fn read_csv(path: &Path) -> Result<Profile, Error> {
     })
 }
 
+/// The effective road of a `.crg` grid road through the `dec3d` lanes of
+/// `env` (its cam at the static load, resolved), the wheel at lateral
+/// position `v`: `w` and the forward slope `beta_y` at every cross section,
+/// as `envsim simulate road.crg --model dec3d` drives the tyre.
+pub fn grid_road(
+    path: &Path,
+    v: f64,
+    env: &envsim_envelope::EnvelopeSpec,
+) -> Result<EffectiveRoad, Error> {
+    let road = envsim_formats::read_crg(path)?;
+    let (u0, du) = (road.grid.u0, road.grid.du);
+    let lanes = env.resolve_lanes(du, v)?;
+    let mut stream = lanes[0].1.stream(road.v())?;
+    let filled = road.filled()?;
+    let mut cells = Vec::with_capacity(road.nv());
+    let (mut w, mut beta) = (Vec::with_capacity(road.nu()), Vec::with_capacity(road.nu()));
+    let mut take = |s: envsim_envelope::lanes::Sample3d| {
+        w.push(s.w);
+        beta.push(s.beta_y);
+    };
+    for i in 0..road.nu() {
+        envsim::pipeline3d::crg_row(&road, filled, i, &mut cells);
+        if let Some(s) = stream.push_row(&cells)? {
+            take(s);
+        }
+    }
+    stream.finish().into_iter().for_each(&mut take);
+    Ok(EffectiveRoad {
+        path: path.to_path_buf(),
+        x0: u0,
+        dx: du,
+        w,
+        beta,
+    })
+}
+
 /// The effective road (`w`, `beta` at spacing `dx` from `x0`), read at
 /// any x between its first and last samples by linear interpolation.
 #[derive(Debug, Clone, PartialEq)]

@@ -155,7 +155,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         None,
         Start::String("dec"),
-        "envelope model: scp, rwf or dec",
+        "envelope model: scp, rwf, dec, or dec3d on a .crg grid road",
     ),
     v(
         "tyre",

@@ -319,3 +319,56 @@ fn the_crg_long_section_runs() {
     }
     assert!(fmax > 4000.0 && fmax.is_finite());
 }
+
+#[test]
+fn dec3d_on_the_grid_equals_the_grid_run() {
+    use envsim::setup::RoadKind;
+    let road = envsim::formats::read_crg(CRG).unwrap();
+    let (u0, du, v) = (road.grid.u0, road.grid.du, 0.3);
+    let spec = SimulationSpec {
+        speed: 10.0,
+        road: RoadKind::Grid { v },
+        envelope: Some(EnvelopeSpec::new(ModelKind::Dec3d)),
+        ..SimulationSpec::default()
+    };
+    let mut run = spec
+        .resolve()
+        .unwrap()
+        .grid_runner(du, u0, road.v())
+        .unwrap();
+    let col = run.columns().iter().position(|c| c == "f_axle").unwrap();
+    let filled = road.filled().unwrap();
+    let mut cells = Vec::new();
+    let mut want = Vec::new();
+    for i in 0..road.nu() {
+        envsim::pipeline3d::crg_row(&road, filled, i, &mut cells);
+        if let Some(r) = run.push(u0 + i as f64 * du, &cells).unwrap() {
+            want.push(r[col]);
+        }
+    }
+    want.extend(run.finish().unwrap().iter().map(|r| r[col]));
+    assert_eq!(want.len(), road.nu());
+
+    let mut f = Instance::new(None);
+    f.set(vr("road"), Value::String(CRG.into())).unwrap();
+    f.set(vr("model"), Value::String("dec3d".into())).unwrap();
+    f.set(vr("v_lateral"), Value::Real(v)).unwrap();
+    f.set(vr("vx"), Value::Real(10.0)).unwrap();
+    f.set(vr("x"), Value::Real(u0)).unwrap();
+    f.enter_initialization().unwrap();
+    f.exit_initialization().unwrap();
+    let z0 = real(&mut f, "z_static");
+    f.set(vr("z"), Value::Real(z0)).unwrap();
+    let h = du / 10.0;
+    let mut worst = rel(real(&mut f, "fz"), want[0]);
+    for (i, w) in want.iter().enumerate().skip(1) {
+        f.set(vr("x"), Value::Real(u0 + (i - 1) as f64 * du))
+            .unwrap();
+        f.do_step((i - 1) as f64 * h, h).unwrap();
+        worst = worst.max(rel(real(&mut f, "fz"), *w));
+    }
+    assert!(worst <= 1e-9, "worst relative difference {worst:e}");
+    // dec3d on a profile is refused naming the model
+    let e = init_err(&[("model", Value::String("dec3d".into()))]).to_string();
+    assert!(e.starts_with("model: "), "{e}");
+}
