@@ -161,8 +161,9 @@ def test_fixed_axle_through_fmpy_equals_envsim_simulate(fmu_path):
     n = len(ref["f_axle"])
     h = DX / V
     t_end = (n - 1) * h
-    signals = np.array([(0.0, 0.0, z0), (t_end, (n - 1) * DX, z0)],
-                       dtype=[("time", float), ("x", float), ("z", float)])
+    signals = np.array([(0.0, 0.0, V, z0, 0.0, 0.0), (t_end, (n - 1) * DX, V, z0, 0.0, 0.0)],
+                       dtype=[("time", float), ("x", float), ("vx", float), ("z", float),
+                              ("vz", float), ("omega", float)])
     res = fmpy.simulate_fmu(fmu_path, start_values={"vx": V}, input=signals, step_size=h,
                             output_interval=h, stop_time=t_end,
                             output=["fz", "w", "beta", "contact"])

@@ -1,6 +1,6 @@
 //! The FMI 2.0 co-simulation C API. Every `fmi2*` function only
 //! translates pointers and status codes and calls [`Instance`]; every body
-//! runs inside [`std::panic::catch_unwind`] ([`guard`]), so no panic
+//! runs inside [`std::panic::catch_unwind`] (`guard`), so no panic
 //! unwinds into the host: it becomes `fmi2Error` and a logged message.
 //!
 //! The C types are written from the FMI 2.0.4 standard headers
