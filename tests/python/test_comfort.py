@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import os
 import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -135,22 +136,32 @@ def test_a_sine_gives_the_analytic_a_w_and_vdv() -> None:
     assert r["comfort"] == "fairly uncomfortable to uncomfortable"
 
 
-def test_the_dict_has_the_cli_json_keys() -> None:
+def envsim_bin() -> str:
+    """The CLI: ENVSIM_BIN, else the release build of this checkout (the rule of the other CLI tests)."""
+    env = os.environ.get("ENVSIM_BIN")
+    path = Path(env) if env else Path(__file__).resolve().parents[2] / "target" / "release" / "envsim"
+    if not path.exists():
+        pytest.fail(f"envsim binary not found at {path}: build it (cargo build --release) or set ENVSIM_BIN")
+    return str(path)
+
+
+def test_the_dict_has_the_cli_json_keys_in_the_same_order() -> None:
     fs = 200.0
     x = np.sin(2 * np.pi * 3.0 * np.arange(2000) / fs)
     d = envsim.comfort(x, fs)
-    exe = os.environ.get("ENVSIM_BIN")
-    if exe is None:
-        pytest.fail("ENVSIM_BIN is not set (make python-test sets it)")
     csv = "a\n" + "\n".join(repr(float(v)) for v in x) + "\n"
     out = subprocess.run(
-        [exe, "comfort", "-", "--column", "a", "--fs", str(fs), "--json"],
+        [envsim_bin(), "comfort", "-", "--column", "a", "--fs", str(fs), "--json"],
         input=csv.encode(),
         capture_output=True,
         check=True,
     )
-    j = json.loads(out.stdout)
-    assert set(j) == set(d)
+    j = json.loads(out.stdout)  # (a dict keeps the file's order)
+    assert list(j) == list(d)
+    assert list(d)[:13] == [
+        "a_w", "vdv", "mtvv_linear", "mtvv_exponential", "crest_factor", "mtvv_ratio",
+        "vdv_ratio", "comfort", "msdv", "duration", "fs", "weighting", "tau",
+    ]  # fmt: skip
     for k, v in j.items():
         assert d[k] == (pytest.approx(v, rel=1e-12) if isinstance(v, float) else v), k
 

@@ -245,6 +245,11 @@ pub fn run_comfort(args: ComfortArgs) -> Result<()> {
         if chunk.is_empty() {
             break;
         }
+        if running.is_none() && plot.is_none() {
+            // No per-sample running value wanted: the one-pass path (the same numbers).
+            c.push(&chunk).with_context(|| name.clone())?;
+            continue;
+        }
         let mut err = Ok(());
         c.push_with(&chunk, |r| {
             let t = i as f64 / fs;
@@ -274,22 +279,25 @@ pub fn run_comfort(args: ComfortArgs) -> Result<()> {
     let mut out = crate::io::out::stdout()?;
     let fields = r.fields();
     if args.json {
-        let mut m = serde_json::Map::new();
-        for (k, v) in fields {
-            m.insert(
-                k.into(),
-                match v {
+        // Written key by key: the report order (serde_json's map sorts keys).
+        let mut items: Vec<(&str, serde_json::Value)> = fields
+            .into_iter()
+            .map(|(k, v)| {
+                let v = match v {
                     Field::Number(x) => serde_json::json!(x),
                     Field::Text(s) => serde_json::json!(s),
                     Field::Missing => serde_json::Value::Null,
-                },
-            );
+                };
+                (k, v)
+            })
+            .collect();
+        items.push(("axis", serde_json::json!(args.axis.to_ascii_lowercase())));
+        writeln!(out, "{{")?;
+        for (i, (k, v)) in items.iter().enumerate() {
+            let sep = if i + 1 < items.len() { "," } else { "" };
+            writeln!(out, "  {}: {v}{sep}", serde_json::Value::from(*k))?;
         }
-        m.insert(
-            "axis".into(),
-            serde_json::json!(args.axis.to_ascii_lowercase()),
-        );
-        writeln!(out, "{}", serde_json::to_string_pretty(&m)?)?;
+        writeln!(out, "}}")?;
     } else {
         for (k, v) in fields {
             let unit = match k {

@@ -57,23 +57,48 @@ fn the_cli_reports_the_library_result_of_the_whole_array() {
         assert_eq!(v["msdv"].as_f64().unwrap(), lib.msdv);
         assert_eq!(v["comfort"], lib.comfort);
         assert_eq!(v["weighting"], "Wk");
-        for key in [
-            "a_w",
-            "vdv",
-            "mtvv_linear",
-            "mtvv_exponential",
-            "crest_factor",
-            "mtvv_ratio",
-            "vdv_ratio",
-            "comfort",
-            "msdv",
-            "duration",
-            "fs",
-            "weighting",
-            "tau",
-        ] {
-            assert!(v.get(key).is_some(), "{key}");
-        }
+        // The keys in report order: the library's list, then the axis
+        // (the Python dict's order; tests/python/test_comfort.py).
+        let text = String::from_utf8(out.stdout.clone()).unwrap();
+        let keys: Vec<&str> = text
+            .lines()
+            .filter_map(|l| l.trim().strip_prefix('"')?.split('"').next())
+            .collect();
+        let mut want: Vec<&str> = lib.fields().iter().map(|(k, _)| *k).collect();
+        want.push("axis");
+        assert_eq!(keys, want);
+        assert_eq!(
+            &want[..13],
+            [
+                "a_w",
+                "vdv",
+                "mtvv_linear",
+                "mtvv_exponential",
+                "crest_factor",
+                "mtvv_ratio",
+                "vdv_ratio",
+                "comfort",
+                "msdv",
+                "duration",
+                "fs",
+                "weighting",
+                "tau",
+            ]
+        );
+        // The table: the same keys, the same order.
+        let table = bin()
+            .arg("comfort")
+            .arg(&path)
+            .args(["--column", "a"])
+            .args(&args)
+            .output()
+            .unwrap();
+        let rows: Vec<String> = String::from_utf8(table.stdout)
+            .unwrap()
+            .lines()
+            .filter_map(|l| Some(l.split(':').next()?.to_string()))
+            .collect();
+        assert_eq!(rows, want[..want.len() - 1]);
     }
     // --axis x: Wd and the factor 1.4 on A(8).
     let out = bin()
