@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{bin, tmp};
+use common::{bin, ok, parse, tmp};
 use envsim::comfort::{Weighting, comfort, weight};
 
 /// A 30 s signal at 500 Hz (15 000 rows: several of the CLI's 4096-row chunks).
@@ -212,4 +212,52 @@ fn bad_input_and_flags_are_errors_with_the_right_exit_code() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("nan.csv:4"), "{err}");
+}
+
+#[test]
+fn the_seat_of_the_car_goes_straight_into_comfort() {
+    // The one-liner of `envsim vehicle simulate --help`, stage by stage.
+    let road = ok(
+        &[
+            "road",
+            "iso8608",
+            "--class",
+            "D",
+            "--tracks",
+            "2",
+            "--track-width",
+            "1.55",
+            "--length",
+            "100",
+            "--dx",
+            "0.02",
+            "--seed",
+            "1",
+        ],
+        None,
+    );
+    let car = ok(
+        &[
+            "vehicle", "simulate", "-", "--preset", "sedan", "--speed", "20", "--seat",
+        ],
+        Some(road.as_bytes()),
+    );
+    let out = ok(
+        &["comfort", "-", "--column", "a_seat", "--json"],
+        Some(car.as_bytes()),
+    );
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    // The oracle: the library on the a_seat column, fs from t (dx/V = 1 ms).
+    let (header, rows) = parse(&car);
+    let col = header.iter().position(|h| h == "a_seat").unwrap();
+    let a_seat: Vec<f64> = rows.iter().map(|r| r[col]).collect();
+    let fs = v["fs"].as_f64().unwrap();
+    assert!((fs / 1000.0 - 1.0).abs() < 1e-9, "{fs}");
+    let lib = comfort(&a_seat, fs, Weighting::Wk, 1.0).unwrap();
+    assert_eq!(v["a_w"].as_f64().unwrap(), lib.summary.a_w);
+    assert_eq!(v["vdv"].as_f64().unwrap(), lib.summary.vdv);
+    assert_eq!(v["msdv"].as_f64().unwrap(), lib.msdv);
+    assert_eq!(v["comfort"], lib.comfort);
+    // A seat that moves: ISO D at 20 m/s is felt.
+    assert!(lib.summary.a_w > 0.05, "{}", lib.summary.a_w);
 }
