@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{bin, tmp};
+use common::{bin, ok, parse, tmp};
 use envsim::comfort::{Weighting, comfort, weight};
 
 /// A 30 s signal at 500 Hz (15 000 rows: several of the CLI's 4096-row chunks).
@@ -57,23 +57,48 @@ fn the_cli_reports_the_library_result_of_the_whole_array() {
         assert_eq!(v["msdv"].as_f64().unwrap(), lib.msdv);
         assert_eq!(v["comfort"], lib.comfort);
         assert_eq!(v["weighting"], "Wk");
-        for key in [
-            "a_w",
-            "vdv",
-            "mtvv_linear",
-            "mtvv_exponential",
-            "crest_factor",
-            "mtvv_ratio",
-            "vdv_ratio",
-            "comfort",
-            "msdv",
-            "duration",
-            "fs",
-            "weighting",
-            "tau",
-        ] {
-            assert!(v.get(key).is_some(), "{key}");
-        }
+        // The keys in report order: the library's list, then the axis
+        // (the Python dict's order; tests/python/test_comfort.py).
+        let text = String::from_utf8(out.stdout.clone()).unwrap();
+        let keys: Vec<&str> = text
+            .lines()
+            .filter_map(|l| l.trim().strip_prefix('"')?.split('"').next())
+            .collect();
+        let mut want: Vec<&str> = lib.fields().iter().map(|(k, _)| *k).collect();
+        want.push("axis");
+        assert_eq!(keys, want);
+        assert_eq!(
+            &want[..13],
+            [
+                "a_w",
+                "vdv",
+                "mtvv_linear",
+                "mtvv_exponential",
+                "crest_factor",
+                "mtvv_ratio",
+                "vdv_ratio",
+                "comfort",
+                "msdv",
+                "duration",
+                "fs",
+                "weighting",
+                "tau",
+            ]
+        );
+        // The table: the same keys, the same order.
+        let table = bin()
+            .arg("comfort")
+            .arg(&path)
+            .args(["--column", "a"])
+            .args(&args)
+            .output()
+            .unwrap();
+        let rows: Vec<String> = String::from_utf8(table.stdout)
+            .unwrap()
+            .lines()
+            .filter_map(|l| Some(l.split(':').next()?.to_string()))
+            .collect();
+        assert_eq!(rows, want[..want.len() - 1]);
     }
     // --axis x: Wd and the factor 1.4 on A(8).
     let out = bin()
@@ -187,4 +212,52 @@ fn bad_input_and_flags_are_errors_with_the_right_exit_code() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("nan.csv:4"), "{err}");
+}
+
+#[test]
+fn the_seat_of_the_car_goes_straight_into_comfort() {
+    // The one-liner of `envsim vehicle simulate --help`, stage by stage.
+    let road = ok(
+        &[
+            "road",
+            "iso8608",
+            "--class",
+            "D",
+            "--tracks",
+            "2",
+            "--track-width",
+            "1.55",
+            "--length",
+            "100",
+            "--dx",
+            "0.02",
+            "--seed",
+            "1",
+        ],
+        None,
+    );
+    let car = ok(
+        &[
+            "vehicle", "simulate", "-", "--preset", "sedan", "--speed", "20", "--seat",
+        ],
+        Some(road.as_bytes()),
+    );
+    let out = ok(
+        &["comfort", "-", "--column", "a_seat", "--json"],
+        Some(car.as_bytes()),
+    );
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    // The oracle: the library on the a_seat column, fs from t (dx/V = 1 ms).
+    let (header, rows) = parse(&car);
+    let col = header.iter().position(|h| h == "a_seat").unwrap();
+    let a_seat: Vec<f64> = rows.iter().map(|r| r[col]).collect();
+    let fs = v["fs"].as_f64().unwrap();
+    assert!((fs / 1000.0 - 1.0).abs() < 1e-9, "{fs}");
+    let lib = comfort(&a_seat, fs, Weighting::Wk, 1.0).unwrap();
+    assert_eq!(v["a_w"].as_f64().unwrap(), lib.summary.a_w);
+    assert_eq!(v["vdv"].as_f64().unwrap(), lib.summary.vdv);
+    assert_eq!(v["msdv"].as_f64().unwrap(), lib.msdv);
+    assert_eq!(v["comfort"], lib.comfort);
+    // A seat that moves: ISO D at 20 m/s is felt.
+    assert!(lib.summary.a_w > 0.05, "{}", lib.summary.a_w);
 }
