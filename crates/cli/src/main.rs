@@ -8,6 +8,7 @@ mod comfort;
 mod dec3d;
 mod fatigue;
 mod filter;
+mod fmu;
 mod info;
 mod io;
 mod iri;
@@ -96,6 +97,8 @@ enum Command {
     Comfort(comfort::ComfortArgs),
     /// Frequency-weighted acceleration (ISO 8041-1 Wk, Wd, Wf, ...), streamed.
     Weight(comfort::WeightArgs),
+    /// Pack the tyre on a road as an FMI 2.0 co-simulation FMU.
+    Fmu(fmu::FmuArgs),
     /// The full car (half/full car ride model) on a road: simulate, modes, params.
     Vehicle(vehicle::VehicleArgs),
     /// Print a shell completion script.
@@ -137,21 +140,26 @@ fn is_broken_pipe(err: &anyhow::Error) -> bool {
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
+    // A spacing the command line set and a library refused: exit 2 (one rule).
+    let spacing = |road: &io::RoadInput, r: anyhow::Result<()>| {
+        r.map_err(|e| args::grid::spacing_refused(road, e))
+    };
     match cli.command {
-        Command::Filter(a) => filter::run(a),
-        Command::Simulate(a) => simulate::run(a),
+        Command::Filter(a) => spacing(&a.road.clone(), filter::run(a)),
+        Command::Simulate(a) => spacing(&a.road.clone(), simulate::run(a)),
         Command::Modes(a) => ring::run_modes(a),
         Command::Params(a) => ring::run_params(a),
         Command::Psd(a) => spectral::run_psd(a),
         Command::Road(a) => road::run_road(a),
-        Command::Classify(a) => spectral::run_classify(a),
-        Command::Iri(a) => iri::run_iri(a),
+        Command::Classify(a) => spacing(&a.road.clone(), spectral::run_classify(a)),
+        Command::Iri(a) => spacing(&a.road.clone(), iri::run_iri(a)),
         Command::Study(a) => study::run_study(a),
         Command::Info(a) => info::run(a),
         Command::Rainflow(a) => fatigue::run_rainflow(a),
         Command::Damage(a) => fatigue::run_damage(a),
         Command::Comfort(a) => comfort::run_comfort(a),
         Command::Weight(a) => comfort::run_weight(a),
+        Command::Fmu(a) => fmu::run(a),
         Command::Vehicle(a) => vehicle::run(a),
         Command::Completions { shell } => {
             // Generated into memory: clap_complete panics on a write error.
