@@ -1,5 +1,6 @@
 //! docs/architecture.md against the repository: every workspace member has a
-//! row in the crate table, and the two module rules hold (no import circle
+//! row in the crate table, every dependency of one library crate on another
+//! is named in one sentence of its section, and the two module rules hold (no import circle
 //! between a crate's top-level modules; a CLI subcommand imports shared
 //! groups only).
 
@@ -54,6 +55,46 @@ fn every_workspace_member_has_a_row_in_the_crate_table() {
 /// The top-level module (`foo` for `foo.rs` or `foo/`) of each `.rs` file
 /// under `dir`, and the top-level modules each one names as `crate::x` or
 /// in a `use crate::{x, ...}`.
+#[test]
+fn every_dependency_between_library_crates_is_written_down() {
+    let doc = std::fs::read_to_string(root().join("docs/architecture.md")).unwrap();
+    let section = doc.split("## The flow").next().unwrap();
+    let sentences: Vec<String> = section
+        .split(". ")
+        .map(|s| s.split_whitespace().collect::<Vec<_>>().join(" "))
+        .collect();
+    let mut edges = 0;
+    for m in members() {
+        let manifest = std::fs::read_to_string(root().join(&m).join("Cargo.toml")).unwrap();
+        let name = manifest
+            .lines()
+            .find_map(|l| l.strip_prefix("name = "))
+            .unwrap()
+            .trim_matches('"')
+            .to_string();
+        if matches!(name.as_str(), "envsim" | "envsim-cli" | "envsim-py") {
+            continue;
+        }
+        let deps = manifest
+            .split("[dependencies]")
+            .nth(1)
+            .map_or("", |d| d.split("\n[").next().unwrap_or(d));
+        for dep in deps.lines().filter_map(|l| {
+            l.split(|c: char| c.is_whitespace() || c == '.' || c == '=')
+                .next()
+                .filter(|w| w.starts_with("envsim-"))
+        }) {
+            edges += 1;
+            let (a, b) = (format!("`{name}`"), format!("`{dep}`"));
+            assert!(
+                sentences.iter().any(|s| s.contains(&a) && s.contains(&b)),
+                "{name} depends on {dep}: say so in docs/architecture.md's crate section"
+            );
+        }
+    }
+    assert!(edges >= 3, "{edges} edges found");
+}
+
 fn imports(dir: &Path) -> BTreeMap<String, BTreeSet<String>> {
     let mut files = Vec::new();
     let mut stack = vec![dir.to_path_buf()];

@@ -134,19 +134,32 @@ fn is_broken_pipe(err: &anyhow::Error) -> bool {
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
-    // A spacing the command line set and a library refused: exit 2 (one rule).
-    let spacing = |road: &io::RoadInput, r: anyhow::Result<()>| {
-        r.map_err(|e| args::grid::spacing_refused(road, e))
+    // A spacing the command line set and a library refused: exit 2 (one
+    // rule, args::grid::spacing_refused), for every command reading a road.
+    let road = match &cli.command {
+        Command::Filter(a) => Some(a.road.clone()),
+        Command::Simulate(a) => Some(a.road.clone()),
+        Command::Classify(a) => Some(a.road.clone()),
+        Command::Iri(a) => Some(a.road.clone()),
+        _ => None,
     };
+    let result = dispatch(cli);
+    match road {
+        Some(road) => result.map_err(|e| args::grid::spacing_refused(&road, e)),
+        None => result,
+    }
+}
+
+fn dispatch(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
-        Command::Filter(a) => spacing(&a.road.clone(), filter::run(a)),
-        Command::Simulate(a) => spacing(&a.road.clone(), simulate::run(a)),
+        Command::Filter(a) => filter::run(a),
+        Command::Simulate(a) => simulate::run(a),
         Command::Modes(a) => ring::run_modes(a),
         Command::Params(a) => ring::run_params(a),
         Command::Psd(a) => spectral::run_psd(a),
         Command::Road(a) => road::run_road(a),
-        Command::Classify(a) => spacing(&a.road.clone(), spectral::run_classify(a)),
-        Command::Iri(a) => spacing(&a.road.clone(), iri::run_iri(a)),
+        Command::Classify(a) => spectral::run_classify(a),
+        Command::Iri(a) => iri::run_iri(a),
         Command::Study(a) => study::run_study(a),
         Command::Info(a) => info::run(a),
         Command::Rainflow(a) => fatigue::run_rainflow(a),
