@@ -57,11 +57,7 @@ pub(super) struct Scan {
     pub empty_row: Option<usize>,
     /// The first infinite cell (index into the grid) and its value.
     pub infinite: Option<(usize, f64)>,
-    /// An upper bound of |z| over the finite cells: their largest |z|, or
-    /// `f32::MAX` for binary single-precision data, which no f32 exceeds
-    /// (0 when there is no cell). The bound decides the elevation check as
-    /// the exact figure would: a finite f64 plus at most 3.4e38 never
-    /// overflows (it is far below half an ulp of f64::MAX).
+    /// The largest |z| of the finite cells (0 when there is none).
     pub max_abs: f64,
     /// The filled grid as f32, when `single` says the values may be f32 and
     /// every one is.
@@ -72,40 +68,26 @@ pub(super) struct Scan {
 /// sections, and the filled grid as f32 if exact. A cross section without NaN
 /// is converted as it is; one with NaN is filled in a scratch row first.
 pub(super) fn scan(z: &[f64], nv: usize, single: Single) -> Scan {
-    let bounded = single == Single::Binary;
     let mut s = Scan {
         has_nan: false,
         empty_row: None,
         infinite: None,
-        max_abs: if bounded && !z.is_empty() {
-            f32::MAX as f64
-        } else {
-            0.0
-        },
+        max_abs: 0.0,
         filled32: (single != Single::No).then(|| Vec::with_capacity(z.len())),
     };
     let mut exact = true;
     let mut scratch = vec![0.0; nv];
     for (i, row) in z.chunks_exact(nv).enumerate() {
-        // Binary f32 cells are bounded by f32::MAX: only NaN and ±inf are
-        // looked for, in the one pass the NaN check makes anyway; other data
-        // get their largest |z| (inf when a cell is ±inf, found again then).
-        let (nan, inf) = if bounded {
-            row.iter().fold((false, false), |(n, f), x| {
-                (n | x.is_nan(), f | x.is_infinite())
-            })
-        } else {
-            let m = max_abs(row);
-            s.max_abs = s.max_abs.max(m);
-            (row.iter().any(|x| x.is_nan()), m == f64::INFINITY)
-        };
-        if inf
+        // The largest |z| (inf when a cell is ±inf, found again then).
+        let m = max_abs(row);
+        s.max_abs = s.max_abs.max(m);
+        if m == f64::INFINITY
             && s.infinite.is_none()
             && let Some(k) = row.iter().position(|x| x.is_infinite())
         {
             s.infinite = Some((i * nv + k, row[k]));
         }
-        let src: &[f64] = if nan {
+        let src: &[f64] = if row.iter().any(|x| x.is_nan()) {
             s.has_nan = true;
             scratch.copy_from_slice(row);
             if !fill_row(&mut scratch) && s.empty_row.is_none() {
