@@ -51,7 +51,7 @@ pub struct TirRow {
     /// Largest tyre deflection (rim to road), m.
     pub max_deflection: f64,
     /// Fraction of the samples in which the bottoming element adds force,
-    /// by its law ([`super::physics::bottoming_engaged`]; 0 without
+    /// by its law (`physics::bottoming_engaged`; 0 without
     /// bottoming).
     pub bottomed_fraction: f64,
     /// Deflection below the available one and time in the air at most

@@ -135,7 +135,7 @@ pub enum Error {
     },
     /// A computed value overflowed to ±inf or NaN (finite samples too large
     /// in magnitude, e.g. near ±1e308: their squares overflow); every
-    /// output of every function is checked ([`check_output`]).
+    /// output of every function is checked (one `check_output`).
     #[error(
         "{what}[{index}] overflowed to {value:?}: the input is too large in magnitude for this \
          computation (scale it down, e.g. to kN)"
