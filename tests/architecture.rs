@@ -72,13 +72,18 @@ fn every_dependency_between_library_crates_is_written_down() {
             .unwrap()
             .trim_matches('"')
             .to_string();
-        if matches!(name.as_str(), "envsim" | "envsim-cli" | "envsim-py") {
-            continue;
-        }
         let deps = manifest
             .split("[dependencies]")
             .nth(1)
             .map_or("", |d| d.split("\n[").next().unwrap_or(d));
+        // The facade and the front ends built on it (CLI, Python, FMU)
+        // compose the libraries; only the libraries' own edges are listed.
+        let front_end = deps
+            .lines()
+            .any(|l| l.starts_with("envsim.") || l.starts_with("envsim ="));
+        if name == "envsim" || front_end {
+            continue;
+        }
         for dep in deps.lines().filter_map(|l| {
             l.split(|c: char| c.is_whitespace() || c == '.' || c == '=')
                 .next()
