@@ -33,6 +33,11 @@ FILE_CALLS: dict[str, Callable[[pathlib.Path], Any]] = {
     "modes(params)": lambda p: envsim.modes(p),
     "modes(tir=)": lambda p: envsim.modes(tir=p),
     "mf_fx(tir=)": lambda p: envsim.mf_fx([0.0, 0.1], 4000.0, tir=p),
+    "vehicle_modes(params=)": lambda p: envsim.vehicle_modes(params=p),
+    "vehicle_modes(tir=)": lambda p: envsim.vehicle_modes(preset="sedan", tir=p),
+    "vehicle_simulate(crg, road)": lambda p: envsim.vehicle_simulate(p, preset="sedan", speed=10.0),
+    "vehicle_simulate(tir=)": lambda p: envsim.vehicle_simulate(DATA / "belgian_block.crg", preset="sedan", speed=10.0, tir=p),
+    "vehicle_simulate(params=)": lambda p: envsim.vehicle_simulate(DATA / "belgian_block.crg", speed=10.0, params=p),
     "study(tir=)": lambda p: envsim.study(p.parent / "out", reduced=True, tir=p),
     "study(params=)": lambda p: envsim.study(p.parent / "out", reduced=True, params=p),
 }

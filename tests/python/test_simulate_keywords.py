@@ -27,9 +27,9 @@ def test_keywords_are_the_cli_flags(tmp_path: pathlib.Path, kw: dict, flags: lis
     z = road()
     path = tmp_path / "road.csv"
     path.write_text("x,z\n" + "".join(f"{repr(i * DX)},{float(v)!r}\n" for i, v in enumerate(z)))
-    py = envsim.simulate(z, dx=DX, speed=20.0, params="quarter-car", model="dec", **kw)
-    same(py, cli(["simulate", str(path), "--preset", "quarter-car", "--speed", "20", "--model", "dec", *flags]))
-    plain = envsim.simulate(z, dx=DX, speed=20.0, params="quarter-car", model="dec")
+    py = envsim.simulate(z, dx=DX, speed=20.0, params="tno-205-60-r15", model="dec", **kw)
+    same(py, cli(["simulate", str(path), "--preset", "tno-205-60-r15", "--speed", "20", "--model", "dec", *flags]))
+    plain = envsim.simulate(z, dx=DX, speed=20.0, params="tno-205-60-r15", model="dec")
     assert not np.array_equal(py["fz"], plain["fz"]), kw
 
 

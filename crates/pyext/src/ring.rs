@@ -156,10 +156,16 @@ fn simulate<'py>(
         .map(|m| m.parse::<ModelKind>().map(EnvelopeSpec::new))
         .transpose()
         .map_err(crate::error::EnvelopeError)?;
-    // Envelope keywords without a model: the set-up refuses them by name
-    // (an effective road has no envelope), as the CLI does.
-    if envelope.is_none() && envelope_options.is_some_and(|kw| !kw.is_empty()) {
-        envelope = Some(EnvelopeSpec::default());
+    // Envelope keywords without a model: an effective road has no envelope
+    // (the CLI refuses its envelope flags on one too).
+    if envelope.is_none()
+        && let Some(kw) = envelope_options.filter(|kw| !kw.is_empty())
+    {
+        let keys: Vec<String> = kw.keys().iter().map(|k| k.to_string()).collect();
+        return Err(bad_input(format!(
+            "{} apply to a raw road enveloped by model=; without model, w is an effective road",
+            keys.join(", ")
+        )));
     }
     if let Some(spec) = envelope.as_mut() {
         crate::envelope::set_options(spec, envelope_options, "simulate", &SIMULATE_ENVELOPE_KEYS)?;
