@@ -513,3 +513,46 @@ fn a_tir_tyre_is_mapped_for_every_wheel() {
     .unwrap();
     assert_eq!(c.columns, d.columns);
 }
+
+#[test]
+fn the_speed_term_of_the_vertical_law_acts_in_the_car() {
+    // With Q_V2 the tyre stiffens with speed (SPEC §10): the car's tyres
+    // are resolved at the run's speed, as one wheel's are.
+    let mut t = envsim::ringmodel::TyreParams::tno_205_60_r15();
+    t.top.kind = envsim::ringmodel::TopKind::Fixed;
+    t.vertical = Some(envsim::ringmodel::VerticalLaw {
+        q_v2: 0.04,
+        ..envsim::ringmodel::VerticalLaw::default()
+    });
+    let mut p = VehicleParams::sedan();
+    p.tyre = envsim::vehicle::TyreSpec::Table(Box::new(t.clone()));
+    let at = |speed: f64| {
+        let s = VehicleSpec {
+            car: CarSource::Params(Box::new(p.clone())),
+            ..spec(ModelKind::Dec, speed)
+        };
+        let out = s
+            .resolve()
+            .unwrap()
+            .run_tracks(0.0, 0.01, &[0.0; 400], &[0.0; 400])
+            .unwrap();
+        col(&out, "deflection_fl")[100]
+    };
+    let (slow, fast) = (at(5.0), at(30.0));
+    assert!(fast < slow, "{fast} vs {slow}");
+    // by the static compression of the corner's own model at each speed
+    let s5 = VehicleSpec {
+        car: CarSource::Params(Box::new(p.clone())),
+        ..spec(ModelKind::Dec, 5.0)
+    }
+    .resolve()
+    .unwrap();
+    let m5 = &s5.vehicle.corners()[0].model;
+    let m30 = m5.clone().at_speed(30.0);
+    let want = m5.static_compression() - m30.static_compression();
+    assert!(
+        ((slow - fast) - want).abs() < 1e-12,
+        "{} vs {want}",
+        slow - fast
+    );
+}

@@ -374,7 +374,7 @@ impl VehicleSpec {
             )?;
         }
         Ok(CarResolved {
-            vehicle,
+            vehicle: vehicle.at_speed(self.sim.speed),
             envelope,
             slope: self.sim.slope == crate::setup::Slope::Central,
             speed: self.sim.speed,

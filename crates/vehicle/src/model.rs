@@ -110,6 +110,17 @@ pub struct Vehicle {
 }
 
 impl Vehicle {
+    /// The vehicle at driving speed `speed` (m/s, finite): every tyre's
+    /// speed term (`Q_V2` of the vertical law) is resolved with it, as
+    /// [`envsim_ringmodel::Model::at_speed`] does for one wheel. A vehicle
+    /// from [`Vehicle::half`] or [`Vehicle::full`] is at standstill.
+    pub fn at_speed(mut self, speed: f64) -> Self {
+        for c in &mut self.corners {
+            c.model = c.model.clone().at_speed(speed);
+        }
+        self
+    }
+
     /// Builds the half car of `params` (see [`Layout::Half`]).
     pub fn half(params: &VehicleParams) -> Result<Self, Error> {
         Self::new(params, Layout::Half)
