@@ -8,7 +8,9 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use envsim::ringmodel::{Integrator, RoadSample, SimOptions, Simulator, TyreParams, VerticalLaw};
+use envsim::ringmodel::{
+    BottomingForm, Integrator, RoadSample, SimOptions, Simulator, TyreParams, VerticalLaw,
+};
 use envsim::road::IsoClass;
 use envsim::study::physics::{MAX_AIRBORNE, SWEEP_SPEEDS};
 use envsim::study::tir_runs::{DEFAULT_TIR, TirRuns, with_tir_tyre};
@@ -88,8 +90,23 @@ fn every_run_is_the_chain_stepped_on_the_envelope() {
         let mut sim =
             Simulator::new(envsim::ringmodel::Model::new(&t.vehicle).unwrap(), &opts).unwrap();
         let mut fz = Vec::new();
-        for (&w, &beta) in run.w.iter().zip(&run.beta) {
-            fz.push(sim.push(RoadSample { w, beta }).unwrap().fz);
+        // The samples in which the bottoming element adds force, by its
+        // form's definition: mf62 makes the road force max(F_c, F_btm), so it
+        // acts where F_btm is the road force; parallel wherever F_btm > 0.
+        let form = t.vehicle.vertical.as_ref().unwrap().bottoming;
+        let mut engaged = 0usize;
+        let w0 = run.w[0];
+        for (i, (&w, &beta)) in run.w.iter().zip(&run.beta).enumerate() {
+            let out = sim.push(RoadSample { w, beta }).unwrap();
+            fz.push(out.fz);
+            let fb = sim.model().bottoming_force(&out.z, w - w0);
+            let on = match form {
+                BottomingForm::Parallel => fb > 0.0,
+                _ => fb > 0.0 && (out.fz - fb).abs() <= 1e-9 * fb,
+            };
+            if on && i >= road.first {
+                engaged += 1;
+            }
         }
         let tail = &fz[road.first..];
         let max = tail.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
@@ -101,10 +118,14 @@ fn every_run_is_the_chain_stepped_on_the_envelope() {
             row.valid,
             row.max_deflection < t.available && air <= MAX_AIRBORNE
         );
-        // bottomed samples exist exactly when the deflection passed the onset
+        // the bottomed fraction counts the samples in which the law acts,
+        // which needs the deflection past the spring's onset
+        assert_eq!(row.bottomed_fraction, engaged as f64 / tail.len() as f64);
         let onset = t.bottom_onset.unwrap();
-        assert_eq!(row.bottomed_fraction > 0.0, row.max_deflection > onset);
+        assert!(row.bottomed_fraction == 0.0 || row.max_deflection > onset);
     }
+    // the rule is exercised: some run of the ISO F road bottoms
+    assert!(t.rows.iter().any(|r| r.bottomed_fraction > 0.0));
 }
 
 #[test]
