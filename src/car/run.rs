@@ -7,7 +7,7 @@ use std::collections::VecDeque;
 use envsim_envelope::ModelKind;
 use envsim_envelope::Stream;
 use envsim_envelope::lanes::Stream3d;
-use envsim_ringmodel::{Output, RoadSample};
+use envsim_ringmodel::{Output, RoadSample, SimOptions};
 use envsim_vehicle::{VehicleRow, VehicleSim};
 
 use super::{CarResolved, Error};
@@ -143,11 +143,12 @@ impl CarResolved {
         if !(dx.is_finite() && dx > 0.0) {
             return super::field("dx", format!("must be a finite number > 0, got {dx:?}"));
         }
-        let period = dx / self.speed;
-        let substeps = match self.dt {
-            Some(dt) if dt < period => (period / dt).ceil() as usize,
-            _ => 1,
-        };
+        // The one rule of the sample period and the sub-steps (a bounded
+        // count, as for one wheel): envsim-ringmodel's.
+        let (period, substeps) = SimOptions::new(dx, self.speed)
+            .with_dt(self.dt)
+            .timing()
+            .map_err(crate::setup::Error::Ring)?;
         let h = period / substeps as f64;
         let vehicle = self.vehicle.clone();
         let sim = if self.implicit {

@@ -77,6 +77,12 @@ CALLS: dict[str, Callable[[Conv, pathlib.Path], Any]] = {
     "weighting_response": lambda a, t: envsim.weighting_response("Wk", a(FREQ)),
     "weight": lambda a, t: envsim.weight(a(SIG), 256.0),
     "comfort": lambda a, t: envsim.comfort(a(SIG), 256.0, tau=1.0),
+    "level_crossings": lambda a, t: envsim.level_crossings(a(SIG), classes=(32, 0.1, -1.6)),
+    "vehicle_simulate": lambda a, t: envsim.vehicle_simulate(
+        (a(np.arange(1000) * 0.01), a(0.001 * SIG[:1000]), a(0.001 * SIG2[:1000])),
+        preset="sedan",
+        speed=10.0,
+    ),
 }
 
 # Functions still on another conversion than crate::array::floats: listed so

@@ -128,6 +128,11 @@ BASES = {
     "weight": [(envsim.weight, (acc,), dict(fs=256.0), [])],
     "weighting_response": [(envsim.weighting_response, ("Wk",), dict(f=10.0), [])],
     "weighting_sos": [(envsim.weighting_sos, ("Wk",), dict(fs=256.0), [])],
+    "vehicle_simulate": [(envsim.vehicle_simulate, ((x, z, z),), dict(preset="sedan", speed=10.0), []),
+                         (envsim.vehicle_simulate, ((x, z, z),), dict(preset="sedan", speed=10.0, dt=1e-4,
+                                                                    track_width=1.5), [])],
+    "vehicle_modes": [(envsim.vehicle_modes, (), dict(preset="sedan"), []),
+                      (envsim.vehicle_modes, (), dict(preset="sedan", track_width=1.5), [])],
 }
 
 

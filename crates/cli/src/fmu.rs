@@ -117,6 +117,12 @@ fn translate(e: envsim_fmu::Error) -> anyhow::Error {
             };
             crate::UsageError(format!("{flag}: {reason}")).into()
         }
+        // The one real the command line sets (`--v`): a usage value.
+        envsim_fmu::Error::Input {
+            name: "v_lateral",
+            value,
+            ..
+        } => crate::UsageError(format!("--v {value:?}: must be a finite number")).into(),
         e => e.into(),
     }
 }

@@ -71,7 +71,7 @@ pub struct StudyArgs {
     #[arg(long, default_value = "quarter-car", conflicts_with = "params")]
     preset: String,
     /// Vehicle parameter file (TOML, as `envsim params` prints).
-    #[arg(long)]
+    #[arg(long, value_name = "FILE.toml")]
     params: Option<PathBuf>,
     /// The .tir file whose tyre (with its bottoming) drives the ISO F road
     /// again, each run judged for validity [default: examples/data/tno_205_60r15_bottoming.tir].

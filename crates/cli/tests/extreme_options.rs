@@ -98,6 +98,7 @@ fn base(path: &[String], road: &str, dir: &Path) -> Option<Vec<Vec<String>>> {
     let tir = data("tno_205_60r15.tir");
     let out = dir.join("study").display().to_string();
     let sim = dir.join("sim.csv").display().to_string();
+    let fmu = dir.join("tyre.fmu").display().to_string();
     Some(match p.as_slice() {
         ["filter"] => vec![s(&["filter", road])],
         ["simulate"] => vec![
@@ -163,6 +164,12 @@ fn base(path: &[String], road: &str, dir: &Path) -> Option<Vec<Vec<String>>> {
             "--weighting",
             "wk",
         ])],
+        ["fmu"] => vec![s(&["fmu", "--road", road, "-o", &fmu])],
+        ["vehicle", "simulate"] => vec![s(&[
+            "vehicle", "simulate", road, "--preset", "sedan", "--speed", "20",
+        ])],
+        ["vehicle", "modes"] => vec![s(&["vehicle", "modes", "--preset", "sedan"])],
+        ["vehicle", "params"] => vec![s(&["vehicle", "params"])],
         _ => return None,
     })
 }
