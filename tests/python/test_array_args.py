@@ -79,7 +79,8 @@ CALLS: dict[str, Callable[[Conv, pathlib.Path], Any]] = {
     "comfort": lambda a, t: envsim.comfort(a(SIG), 256.0, tau=1.0),
     "level_crossings": lambda a, t: envsim.level_crossings(a(SIG), classes=(32, 0.1, -1.6)),
     "vehicle_simulate": lambda a, t: envsim.vehicle_simulate(
-        (a(np.arange(1000) * 0.01), a(0.001 * SIG[:1000]), a(0.001 * SIG2[:1000])),
+        # x on a binary step (2**-7 m), uniform in float32 too
+        (a(np.arange(1000) * 0.0078125), a(0.001 * SIG[:1000]), a(0.001 * SIG2[:1000])),
         preset="sedan",
         speed=10.0,
     ),
