@@ -56,6 +56,9 @@ pub struct BelgianRun {
     pub beta_x_max: f64,
     /// `(u, beta_x)` along the road (`dec3d` only, the first speed).
     pub camber: Vec<(f64, f64)>,
+    /// The axle force after [`LEAD_IN`], N, one value per road sample (kept
+    /// for the fatigue section, which counts it).
+    pub f_axle: Vec<f64>,
 }
 
 /// The Belgian-block section's results.
@@ -99,7 +102,7 @@ pub fn compute(cfg: &StudyConfig, f_static: f64) -> Result<Belgian, Error> {
         .flat_map(|(k, &speed)| MODELS.iter().map(move |&m| (k, speed, m)))
         .collect();
     let runs = super::par::map(&cases, |&(k, speed, model)| {
-        let (fz, beta_x) = if model == "dec3d" {
+        let (fz, f_axle, beta_x) = if model == "dec3d" {
             let env = StudyConfig::envelope_spec(engine::model_kind("dec")?, cfg.cam, f_static)
                 .resolve(du)?;
             let dec3d = Envelope3d::new(env, Lanes::tno(0.0)?);
@@ -114,13 +117,14 @@ pub fn compute(cfg: &StudyConfig, f_static: f64) -> Result<Belgian, Error> {
             }
             rows.extend(sim.finish()?);
             let fz: Vec<f64> = rows.iter().map(|(r, _)| r.fz).collect();
+            let f_axle: Vec<f64> = rows.iter().map(|(r, _)| r.f_axle).collect();
             let bx: Vec<(f64, f64)> = rows.iter().map(|(r, s)| (r.x, s.beta_x)).collect();
-            (fz, bx)
+            (fz, f_axle, bx)
         } else {
             let env = StudyConfig::envelope_spec(engine::model_kind(model)?, cfg.cam, f_static)
                 .resolve(du)?;
             let d = engine::drive(&env, &cfg.vehicle, &z, speed, cfg.integrator)?;
-            (d.fz, Vec::new())
+            (d.fz, d.f_axle, Vec::new())
         };
         let fz_tail = &fz[first.min(fz.len())..];
         let psd = engine::psd(fz_tail, speed / du, NPERSEG)?;
@@ -142,6 +146,7 @@ pub fn compute(cfg: &StudyConfig, f_static: f64) -> Result<Belgian, Error> {
             beta_x_rms,
             beta_x_max,
             camber: if k == 0 { beta_x } else { Vec::new() },
+            f_axle: f_axle[first.min(f_axle.len())..].to_vec(),
         })
     })?;
     Ok(Belgian {

@@ -26,6 +26,8 @@ pub(crate) struct Drive {
     pub beta: Vec<f64>,
     /// Contact force, N.
     pub fz: Vec<f64>,
+    /// Axle force, N (the fatigue section counts it).
+    pub f_axle: Vec<f64>,
 }
 
 /// The raw road `z` (spacing `envelope.dx()`) through `envelope` and
@@ -49,11 +51,13 @@ pub(crate) fn drive(
         w: Vec::with_capacity(z.len()),
         beta: Vec::with_capacity(z.len()),
         fz: Vec::with_capacity(z.len()),
+        f_axle: Vec::with_capacity(z.len()),
     };
     let mut put = |row: envsim_ringmodel::Row| {
         out.w.push(row.w);
         out.beta.push(row.beta);
         out.fz.push(row.fz);
+        out.f_axle.push(row.f_axle);
     };
     for (i, &zi) in z.iter().enumerate() {
         if let Some(row) = run.push(i as f64 * dx, zi)? {

@@ -71,6 +71,15 @@ fn seed(cfg: &StudyConfig, i: usize, s: u64) -> u64 {
     cfg.seed_of(i).wrapping_add(1_000 + 7_919 * s)
 }
 
+/// The section's S–N curves, one per [`SLOPES`]: elementary, `S_D = 1`,
+/// `N_D = 1`, no mean-stress correction, so that `D = Σ n S_aᵏ`.
+pub fn unit_curves() -> [DamageModel; 2] {
+    SLOPES.map(|k| DamageModel {
+        curve: SnCurve::new(k, 1.0, 1.0, Knee::Elementary).expect("constant slopes are valid"),
+        mean_correction: MeanCorrection::None,
+    })
+}
+
 /// Runs the fatigue section.
 pub fn compute(cfg: &StudyConfig, f_static: f64) -> Result<Fatigue, Error> {
     let length = LENGTH.min(cfg.length);
@@ -105,10 +114,7 @@ pub fn compute(cfg: &StudyConfig, f_static: f64) -> Result<Fatigue, Error> {
             }
         }
     }
-    let curves = SLOPES.map(|k| DamageModel {
-        curve: SnCurve::new(k, 1.0, 1.0, Knee::Elementary).expect("constant slopes are valid"),
-        mean_correction: MeanCorrection::None,
-    });
+    let curves = unit_curves();
     let runs = par::map(&cases, |&(r, class, s, speed, m, model)| {
         let eff = &effective[r][m];
         let opts = SimOptions::new(cfg.dx, speed).with_integrator(physics::integrator(cfg));

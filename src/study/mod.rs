@@ -35,6 +35,7 @@ pub mod config;
 mod engine;
 pub mod ensemble;
 pub mod fatigue;
+pub mod fatigue_measured;
 mod fatigue_report;
 pub mod metrics;
 mod par;
@@ -243,6 +244,8 @@ fn render(results: &StudyResults) -> Result<(Files, Vec<table::Table>), Error> {
     tables.push(cleat::table(&results.cleat));
     tables.push(cleat::variants_table(&results.cleat));
     tables.push(fatigue_report::table(&results.fatigue));
+    let measured = fatigue_measured::compute(&results.belgian, &results.cleat)?;
+    tables.push(fatigue_measured::table(&measured));
     tables.push(comfort::table(&results.comfort));
     for t in &tables {
         files.push((
@@ -271,6 +274,7 @@ fn render(results: &StudyResults) -> Result<(Files, Vec<table::Table>), Error> {
                             md.push_str(&belgian::markdown(&results.belgian));
                             md.push_str(&cleat::markdown(&results.cleat));
                             md.push_str(&fatigue_report::markdown(&results.fatigue));
+                            md.push_str(&fatigue_measured::markdown(&measured));
                             md.push_str(&comfort::markdown(&results.comfort));
                             Ok(md)
                         },
