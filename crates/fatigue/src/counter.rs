@@ -1,8 +1,7 @@
 //! The streaming counter: turning points, then rainflow, `O(residue)` memory.
 
 use crate::astm::AstmStack;
-use crate::kernel::{self, BLOCK, Moving, Scratch};
-use crate::turning::Gate;
+use crate::kernel::Scratch;
 use crate::{Cycle, Error, Method, Options, Point, Residue, ResidueMethod, TurningPoints};
 
 /// Rainflow counting of a stream of samples: [`TurningPoints`] into the
@@ -72,58 +71,23 @@ impl Counter {
     /// turning points without a data-dependent branch, then pushed on the
     /// four-point stack (the ASTM method reads sample by sample).
     pub fn push_slice(&mut self, xs: &[f64], out: &mut impl FnMut(Cycle)) -> Result<(), Error> {
-        let mut rest = xs;
         if matches!(self.stack, Stack::Astm(_)) {
-            for &v in rest {
+            for &v in xs {
                 self.push(v, out)?;
             }
             return Ok(());
         }
-        // Until the gate has seen its first move, sample by sample.
-        while let Some((&v, tail)) = rest.split_first() {
-            if matches!(self.tp.gate(), Gate::Moving(..)) {
-                break;
-            }
-            self.push(v, out)?;
-            rest = tail;
-        }
-        let h = self.tp.hysteresis();
-        for block in rest.chunks(BLOCK) {
-            let Gate::Moving(rising, cand) = self.tp.gate() else {
-                unreachable!("the gate moves from its first move on")
-            };
-            let mut g = Moving { rising, cand };
-            let first = self.tp.samples();
-            let Scratch { values, tp } = &mut self.scratch;
-            let (good, v): (usize, &[f64]) = match self.tp.classes() {
-                None => {
-                    let n = kernel::finite_prefix(block);
-                    (n, &block[..n])
-                }
-                Some(c) => {
-                    let n = kernel::classed_prefix(block, c, values);
-                    (n, &values[..n])
-                }
-            };
-            let k = if h == 0.0 {
-                kernel::scan_h0(v, first, &mut g, tp)
-            } else {
-                kernel::scan_h(v, first, h, &mut g, tp)
-            };
-            self.tp.set_gate(Gate::Moving(g.rising, g.cand));
-            self.tp.advance(good as u64);
-            let Stack::Four(r) = &mut self.stack else {
-                unreachable!("the ASTM method reads sample by sample")
-            };
-            for &p in &tp[..k] {
+        let Counter {
+            tp, stack, scratch, ..
+        } = self;
+        let Stack::Four(r) = stack else {
+            unreachable!("the ASTM method reads sample by sample")
+        };
+        tp.push_slice(xs, scratch, &mut |points| {
+            for &p in points {
                 r.push_reversal(p, out);
             }
-            if good < block.len() {
-                // The error of the first bad sample, as `push` names it.
-                return self.push(block[good], out);
-            }
-        }
-        Ok(())
+        })
     }
 
     /// Ends the signal: the last turning point, then the residue's cycles
@@ -177,6 +141,20 @@ impl Counter {
             Method::Astm => Stack::Astm(AstmStack::from_points(state.stack)),
         };
         Ok(c)
+    }
+
+    /// Takes the four-point stack out (an empty one stays); the ASTM stack
+    /// is left as it is and `None` returned.
+    pub(crate) fn take_residue(&mut self) -> Option<Residue> {
+        match &mut self.stack {
+            Stack::Four(r) => Some(std::mem::take(r)),
+            Stack::Astm(_) => None,
+        }
+    }
+
+    /// Puts a four-point stack in (the chunk-parallel path's merged one).
+    pub(crate) fn set_residue(&mut self, r: Residue) {
+        self.stack = Stack::Four(r);
     }
 
     /// Pushes a turning point found elsewhere (the chunk-parallel path).

@@ -54,6 +54,7 @@ mod damage;
 mod kernel;
 mod options;
 mod par;
+mod par_stack;
 mod residue;
 mod signal;
 mod spectra;

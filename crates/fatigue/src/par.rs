@@ -1,39 +1,52 @@
 //! Chunk-parallel counting that returns the single pass bit for bit.
 //!
 //! The turning points are found on every chunk at once, each chunk from a
-//! fresh detector. A fresh detector and the true one (carrying the state of
-//! everything before the chunk) agree from the first sample after which
-//! their states are equal: from then on they read the same samples from the
-//! same state. So the true detector is replayed over the head of each chunk
-//! only, until it meets the fresh one, and the fresh chunk's later turning
-//! points are taken as they are. A chunk where they never meet is replayed
-//! whole: the result is exact either way. The stack then runs over the turning
-//! points in order (a few ns per point), so the cycles, their order and the
-//! residue are those of [`rainflow`](crate::rainflow).
+//! fresh detector (the block kernel). A fresh detector and the true one
+//! (carrying the state of everything before the chunk) agree from the first
+//! sample after which their states are equal: from then on they read the
+//! same samples from the same state, and the points still to come are those
+//! from the common candidate on. So the true detector is replayed over the
+//! head of each chunk only, until it meets the fresh one, and the fresh
+//! chunk's later turning points are taken as they are. A chunk where they
+//! never meet is replayed whole: the result is exact either way. The
+//! four-point stack then runs over chunks of the turning points at once and
+//! the chunks are merged exactly ([`crate::par_stack`]); the ASTM stack runs
+//! over the points in order. The cycles, their order and the residue are
+//! those of [`rainflow`](crate::rainflow).
 
 use rayon::prelude::*;
 
+use crate::kernel::Scratch;
 use crate::turning::Gate;
 use crate::{Counter, Cycle, Error, Options, Point, TurningPoints};
 
-/// One chunk seen by a fresh detector: each turning point with the sample
-/// that confirmed it, and the detector's state at the end.
+/// One chunk seen by a fresh detector: its turning points, and the
+/// detector's state at the end.
 struct Fresh {
-    points: Vec<(Point, u64)>,
+    points: Vec<Point>,
     end: Gate,
 }
 
 fn fresh(x: &[f64], first: u64, opts: &Options) -> Result<Fresh, Error> {
     let mut tp = TurningPoints::new(opts)?.starting_at(first);
     let mut points = Vec::with_capacity(x.len() / 2 + 2);
-    for (j, &v) in x.iter().enumerate() {
-        let at = first + j as u64;
-        tp.push(v, &mut |p| points.push((p, at)))?;
-    }
+    tp.push_slice(x, &mut Scratch::default(), &mut |p| {
+        points.extend_from_slice(p)
+    })?;
     Ok(Fresh {
         points,
         end: tp.gate(),
     })
+}
+
+/// The first index of the turning points a detector in state `g` has yet
+/// to give: its candidate's (every point it gave lies before it).
+fn not_yet_given(g: Gate) -> u64 {
+    match g {
+        Gate::Empty => 0,
+        Gate::Undecided(first) => first.index + 1,
+        Gate::Moving(_, cand) => cand.index,
+    }
 }
 
 /// The cycles of `x` as [`rainflow`](crate::rainflow) gives them, with the
@@ -67,7 +80,7 @@ pub fn rainflow_par(x: &[f64], opts: &Options, chunk: usize) -> Result<Vec<Cycle
     for (k, part) in fresh_parts.into_iter().enumerate() {
         let first = (k * chunk) as u64;
         if k == 0 {
-            points.extend(part.points.iter().map(|(p, _)| *p));
+            points.extend_from_slice(&part.points);
             gate = part.end;
             continue;
         }
@@ -76,27 +89,39 @@ pub fn rainflow_par(x: &[f64], opts: &Options, chunk: usize) -> Result<Vec<Cycle
         let mut probe = TurningPoints::new(opts)?.starting_at(first);
         let xs = &x[k * chunk..(k * chunk + chunk).min(x.len())];
         let mut met = None;
-        for (j, &v) in xs.iter().enumerate() {
+        for &v in xs {
             truth.push(v, &mut |p| points.push(p))?;
             probe.push(v, &mut |_| {})?;
             if truth.gate() == probe.gate() {
-                met = Some(first + j as u64);
+                met = Some(not_yet_given(truth.gate()));
                 break;
             }
         }
         match met {
-            Some(at) => {
-                points.extend(part.points.iter().filter(|(_, c)| *c > at).map(|(p, _)| *p));
+            Some(from) => {
+                let k = part.points.partition_point(|p| p.index < from);
+                points.extend_from_slice(&part.points[k..]);
                 gate = part.end;
             }
             None => gate = truth.gate(),
         }
     }
     let mut counter = Counter::new(opts)?;
-    let mut out = Vec::with_capacity(points.len() / 2 + 8);
-    for p in points {
-        counter.push_point(p, &mut |c| out.push(c));
-    }
+    let mut out = match counter.take_residue() {
+        Some(r) => {
+            // The four-point stack in chunks of `chunk` turning points.
+            let (cycles, r) = crate::par_stack::push_all(r, &points, chunk);
+            counter.set_residue(r);
+            cycles
+        }
+        None => {
+            let mut out = Vec::with_capacity(points.len() / 2 + 8);
+            for p in points {
+                counter.push_point(p, &mut |c| out.push(c));
+            }
+            out
+        }
+    };
     if let Gate::Moving(_, cand) = gate {
         counter.push_point(cand, &mut |c| out.push(c));
     }

@@ -31,6 +31,10 @@ impl Residue {
         Residue { points }
     }
 
+    pub(crate) fn into_points(self) -> Vec<Point> {
+        self.points
+    }
+
     /// The residue's turning points, oldest first.
     pub fn points(&self) -> &[Point] {
         &self.points

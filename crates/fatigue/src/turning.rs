@@ -1,5 +1,6 @@
 //! Turning points: reversals with a hysteresis gate, on classes or not.
 
+use crate::kernel::{self, BLOCK, Moving, Scratch};
 use crate::{Classes, Error, Options};
 
 /// A turning point: its value (a class midpoint with classes) and the
@@ -71,22 +72,6 @@ impl TurningPoints {
         self.state = g;
     }
 
-    /// The gate `H`.
-    pub(crate) fn hysteresis(&self) -> f64 {
-        self.hysteresis
-    }
-
-    /// The classes, if any.
-    pub(crate) fn classes(&self) -> Option<&Classes> {
-        self.classes.as_ref()
-    }
-
-    /// Moves the next sample's index on by `n` (samples read by the block
-    /// kernel, which keeps the gate itself).
-    pub(crate) fn advance(&mut self, n: u64) {
-        self.next += n;
-    }
-
     /// The value as counted (classed) of sample `x`, index `index`.
     #[inline]
     pub(crate) fn value(&self, x: f64, index: u64) -> Result<f64, Error> {
@@ -141,6 +126,60 @@ impl TurningPoints {
                 }
             }
         }
+    }
+
+    /// Reads the samples `xs`, as many [`push`](TurningPoints::push)es give
+    /// the same turning points and the same state after, bit for bit (an
+    /// error names the first bad sample; the samples before it are read).
+    /// The turning points go to `out` a block at a time. Blocks of samples
+    /// are classed and scanned without a data-dependent branch (the block
+    /// kernel); until the gate's first move, sample by sample.
+    pub(crate) fn push_slice(
+        &mut self,
+        xs: &[f64],
+        scratch: &mut Scratch,
+        out: &mut impl FnMut(&[Point]),
+    ) -> Result<(), Error> {
+        let mut rest = xs;
+        while let Some((&v, tail)) = rest.split_first() {
+            if matches!(self.state, Gate::Moving(..)) {
+                break;
+            }
+            self.push(v, &mut |p| out(&[p]))?;
+            rest = tail;
+        }
+        let h = self.hysteresis;
+        for block in rest.chunks(BLOCK) {
+            let Gate::Moving(rising, cand) = self.state else {
+                unreachable!("the gate moves from its first move on")
+            };
+            let mut g = Moving { rising, cand };
+            let first = self.next;
+            let Scratch { values, tp } = scratch;
+            let (good, v): (usize, &[f64]) = match &self.classes {
+                None => {
+                    let n = kernel::finite_prefix(block);
+                    (n, &block[..n])
+                }
+                Some(c) => {
+                    let n = kernel::classed_prefix(block, c, values);
+                    (n, &values[..n])
+                }
+            };
+            let k = if h == 0.0 {
+                kernel::scan_h0(v, first, &mut g, tp)
+            } else {
+                kernel::scan_h(v, first, h, &mut g, tp)
+            };
+            self.state = Gate::Moving(g.rising, g.cand);
+            self.next += good as u64;
+            out(&tp[..k]);
+            if good < block.len() {
+                // The error of the first bad sample, as `push` names it.
+                return self.push(block[good], &mut |p| out(&[p]));
+            }
+        }
+        Ok(())
     }
 
     /// Ends the signal: the last running extremum is the last turning point.

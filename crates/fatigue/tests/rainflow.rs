@@ -101,6 +101,16 @@ fn signal() -> impl Strategy<Value = Vec<f64>> {
     ]
 }
 
+/// Small integers held for a few samples each: plateaus, and equal
+/// turning points, wherever a chunk boundary falls.
+fn plateaus() -> impl Strategy<Value = Vec<f64>> {
+    prop::collection::vec((0i32..4, 1usize..5), 0..30).prop_map(|runs| {
+        runs.into_iter()
+            .flat_map(|(v, n)| std::iter::repeat_n(f64::from(v), n))
+            .collect()
+    })
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
 
@@ -130,13 +140,20 @@ proptest! {
         prop_assert_eq!(four, astm);
     }
 
-    /// Chunk-parallel counting is the single pass, bit for bit, in order.
+    /// Chunk-parallel counting (turning points and the four-point stack in
+    /// chunks) is the single pass, bit for bit, in order: every chunk size,
+    /// ties, plateaus across the chunk boundaries, gate, classes, every
+    /// residue method.
     #[test]
-    fn parallel_equals_one_pass(x in signal(), h in prop_oneof![Just(0.0), 0.0f64..3.0],
-                                classed in any::<bool>(), astm in any::<bool>(), rep in any::<bool>()) {
+    fn parallel_equals_one_pass(x in prop_oneof![signal(), plateaus()], h in prop_oneof![Just(0.0), 0.0f64..3.0],
+                                classed in any::<bool>(), astm in any::<bool>(), res in 0u8..3) {
         let classes = classed.then_some((24usize, 1.25, -15.0));
         let method = if astm { Method::Astm } else { Method::FourPoint };
-        let residue = if rep && !astm { ResidueMethod::Repeated } else { ResidueMethod::Half };
+        let residue = match res {
+            0 => ResidueMethod::None,
+            1 if !astm => ResidueMethod::Repeated,
+            _ => ResidueMethod::Half,
+        };
         let o = opts(h, classes, residue, method);
         let one = rainflow(&x, &o).unwrap();
         for chunk in 1..=x.len().max(1) {

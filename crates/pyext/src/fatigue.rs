@@ -4,8 +4,7 @@
 
 use envsim::fatigue::{
     Classes, Counter, CounterState, Cycle, DamageModel, DelSum, Error, Knee, LevelCrossings,
-    MeanCorrection, Method, Options, ResidueMethod, SnCurve, TurningPoints, rainflow_par,
-    signal_damage,
+    MeanCorrection, Method, Options, ResidueMethod, SnCurve, TurningPoints, signal_damage,
 };
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
@@ -69,15 +68,14 @@ fn options(hysteresis: f64, classes: ClassArg, residue: &str, method: &str) -> P
     Ok(o)
 }
 
-/// The cycles of `x` (chunk-parallel above 65 536 samples; the same cycles).
+/// The cycles of `x`, one pass (the chunk-parallel `rainflow_par` gives the
+/// same cycles but is slower on few cores: docs/fatigue.md, "The parallel
+/// stack").
 fn count(py: Python<'_>, x: &Bound<'_, PyAny>, o: Options) -> PyResult<Vec<Cycle>> {
     let xs = slice(x, "x")?;
     let n = xs.len();
-    crate::array::compute(py, n, move || {
-        let chunk = if n > 1 << 16 { 0 } else { n.max(1) };
-        rainflow_par(&xs, &o, chunk)
-    })?
-    .map_err(|e| py_err(e, false))
+    crate::array::compute(py, n, move || envsim::fatigue::rainflow(&xs, &o))?
+        .map_err(|e| py_err(e, false))
 }
 
 /// The cycles as a numpy structured array `range, mean, count` (float64),
