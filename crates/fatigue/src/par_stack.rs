@@ -3,9 +3,9 @@
 //! the same order, ties and all (docs/fatigue.md, "The parallel stack").
 //!
 //! Each chunk is pushed on a fresh (empty) stack `T`, recording after each
-//! push `t` the stack's length `L_t`, the cycles closed so far, and for
-//! every stack position the pushes that left their point there (so the
-//! fresh stack at any earlier time can be read back). The merge keeps the
+//! push `t` the stack's length `L_t`, the cycles closed so far, and the
+//! push whose point lay below `t`'s (a persistent stack: the fresh stack
+//! at any earlier time can be read back from its top). The merge keeps the
 //! true stack as `X ++ T[j..]`: `X` explicit, `T[j..]` the fresh stack's
 //! top. A push whose fresh closing loop never looked below position `j`
 //! (`L_t ≥ j + 4`) closes the same cycles in the single pass and leaves
@@ -25,12 +25,17 @@ pub(crate) struct FreshStack {
     closed: Vec<u32>,
     /// `len[t]`: the stack's length after push `t`.
     len: Vec<u32>,
-    /// `written[k]`: the pushes `t` (ascending) after which push `t`'s point
-    /// sat at position `k` (`len[t] = k + 1`).
-    written: Vec<Vec<u32>>,
+    /// `below[t]`: the push whose point lay just below push `t`'s point
+    /// after push `t` (`NONE` at the bottom). A point's neighbour below never
+    /// changes while it is on the stack, so following `below` from `t` reads
+    /// the stack after push `t` downwards: a persistent stack.
+    below: Vec<u32>,
     /// The stack after the last push.
     end: Vec<Point>,
 }
+
+/// No push below (the bottom of the stack).
+const NONE: u32 = u32::MAX;
 
 impl FreshStack {
     /// Counts `points` (a strictly alternating sequence, as the gate gives
@@ -42,33 +47,32 @@ impl FreshStack {
             cycles: Vec::with_capacity(n / 2 + 2),
             closed: Vec::with_capacity(n + 1),
             len: Vec::with_capacity(n),
-            written: Vec::new(),
+            below: Vec::with_capacity(n),
             end: Vec::new(),
         };
+        // The pushes whose points are on the stack, bottom first.
+        let mut ids: Vec<u32> = Vec::new();
         for (t, &p) in points.iter().enumerate() {
             f.closed.push(f.cycles.len() as u32);
             r.push_reversal(p, &mut |c| f.cycles.push(c));
             let l = r.points().len();
+            ids.truncate(l - 1);
+            f.below.push(ids.last().copied().unwrap_or(NONE));
+            ids.push(t as u32);
             f.len.push(l as u32);
-            if f.written.len() < l {
-                f.written.resize_with(l, Vec::new);
-            }
-            f.written[l - 1].push(t as u32);
         }
         f.closed.push(f.cycles.len() as u32);
         f.end = r.into_points();
         f
     }
 
-    /// The point at position `k` of the fresh stack after push `t`
-    /// (`k < len[t]`): the point of the last push up to `t` that ended at
-    /// position `k`. A later push that ended lower removed it, and the stack
-    /// grows by one position a push, so the position was written again
-    /// before `t`.
-    fn at(&self, points: &[Point], k: usize, t: usize) -> Point {
-        let w = &self.written[k];
-        let s = w.partition_point(|&s| s as usize <= t);
-        points[w[s - 1] as usize]
+    /// The pushes on the stack after push `t`, from the top down.
+    fn down(&self, t: usize) -> impl Iterator<Item = usize> + '_ {
+        std::iter::successors(Some(t as u32), |&s| {
+            let b = self.below[s as usize];
+            (b != NONE).then_some(b)
+        })
+        .map(|s| s as usize)
     }
 }
 
@@ -95,22 +99,30 @@ pub(crate) fn merge(
         out.extend_from_slice(&f.cycles[copied..c0 + shared]);
         copied = c1;
         let top = n - 2 * shared;
-        for k in j..top - 1 {
-            truth.push(f.at(points, k, t - 1));
+        // The fresh stack after push t - 1, positions j ..= top - 2 (at most
+        // two), read from its top down.
+        if top - 1 > j {
+            let skip = f.len[t - 1] as usize - (top - 1);
+            let mut under: Vec<Point> = f
+                .down(t - 1)
+                .skip(skip)
+                .take(top - 1 - j)
+                .map(|s| points[s])
+                .collect();
+            under.reverse();
+            truth.extend_from_slice(&under);
         }
         let mut r = Residue::from_points(std::mem::take(truth));
         r.push_reversal(points[t], &mut |c| out.push(c));
         *truth = r.into_points();
         // Re-join: the longest common top of the true and the fresh stack.
-        let l = f.len[t] as usize;
-        let mut common = 0;
-        while common < l
-            && common < truth.len()
-            && truth[truth.len() - 1 - common] == f.at(points, l - 1 - common, t)
-        {
-            common += 1;
-        }
-        j = l - common;
+        let common = truth
+            .iter()
+            .rev()
+            .zip(f.down(t))
+            .take_while(|(a, s)| **a == points[*s])
+            .count();
+        j = f.len[t] as usize - common;
         truth.truncate(truth.len() - common);
     }
     out.extend_from_slice(&f.cycles[copied..]);
