@@ -27,6 +27,8 @@
 //! ```
 
 pub mod belgian;
+pub mod car;
+mod car_report;
 pub mod cleat;
 mod cleat_report;
 mod cleat_variants;
@@ -98,6 +100,9 @@ pub enum Error {
     /// An error of the comfort metrics (the ride-comfort section).
     #[error("{0}")]
     Comfort(envsim_comfort::Error),
+    /// The car refused its set-up or its run (the car section).
+    #[error("{0}")]
+    Car(Box<crate::car::Error>),
     /// A figure could not be drawn.
     #[error("figure '{title}': {reason}")]
     Plot {
@@ -166,6 +171,12 @@ from_library!(
     Fatigue(envsim_fatigue::Error),
     Output(crate::output::Error)
 );
+
+impl From<crate::car::Error> for Error {
+    fn from(e: crate::car::Error) -> Self {
+        Error::Car(Box::new(e))
+    }
+}
 
 impl From<crate::pipeline::Error> for Error {
     /// The envelope's and the tyre model's errors as they are; the rest as
@@ -244,6 +255,7 @@ fn render(results: &StudyResults) -> Result<(Files, Vec<table::Table>), Error> {
     tables.push(cleat::variants_table(&results.cleat));
     tables.push(fatigue_report::table(&results.fatigue));
     tables.push(comfort::table(&results.comfort));
+    tables.extend(car_report::tables(&results.car));
     for t in &tables {
         files.push((
             PathBuf::from(format!("{}.csv", t.name)),
@@ -259,6 +271,7 @@ fn render(results: &StudyResults) -> Result<(Files, Vec<table::Table>), Error> {
                     let mut f = vec![physics::figure(&results.robustness)?];
                     f.extend(belgian::figures(&results.belgian)?);
                     f.extend(fatigue_report::figures(&results.fatigue)?);
+                    f.extend(car_report::figures(&results.car)?);
                     Ok(f)
                 },
                 || {
@@ -272,6 +285,7 @@ fn render(results: &StudyResults) -> Result<(Files, Vec<table::Table>), Error> {
                             md.push_str(&cleat::markdown(&results.cleat));
                             md.push_str(&fatigue_report::markdown(&results.fatigue));
                             md.push_str(&comfort::markdown(&results.comfort));
+                            md.push_str(&car_report::markdown(&results.car));
                             Ok(md)
                         },
                     )

@@ -131,6 +131,8 @@ pub struct StudyResults {
     pub fatigue: super::fatigue::Fatigue,
     /// The ride-comfort section.
     pub comfort: super::comfort::RideComfort,
+    /// The car on the road.
+    pub car: super::car::CarStudy,
 }
 
 /// DEC on one road with the cam parameterisation not configured.
@@ -299,7 +301,7 @@ pub fn compute(
     })?;
     let (
         ((other_cam, integrator_check), ((robustness, belgian), (cleat, (fatigue, comfort)))),
-        ensemble,
+        (ensemble, car),
     ) = par::join(
         || {
             par::join(
@@ -341,7 +343,12 @@ pub fn compute(
                 },
             )
         },
-        || super::ensemble::compute(cfg, f_static),
+        || {
+            par::join(
+                || super::ensemble::compute(cfg, f_static),
+                || super::car::compute(cfg),
+            )
+        },
     )?;
     tick("integrator check".into(), 1, &mut done);
     progress(&Progress {
@@ -367,6 +374,7 @@ pub fn compute(
         ensemble,
         fatigue,
         comfort,
+        car,
     })
 }
 

@@ -192,7 +192,7 @@ fn margins(cell: &[[&SeedRun; 3]], finding: usize, belt: f64) -> (Vec<f64>, usiz
 }
 
 /// The verdict of margins `xs` (valid realisations) out of `n`.
-fn judge(xs: &[f64]) -> (f64, f64, Verdict) {
+pub(crate) fn judge(xs: &[f64]) -> (f64, f64, Verdict) {
     let (mean, hw) = interval(xs);
     let v = if xs.len() < MIN_VALID {
         Verdict::NoVerdict
