@@ -191,3 +191,67 @@ fn invalid_runs_are_out_of_the_finding() {
     let (m, sd) = mean_sd(&dec);
     assert!((c.seed_cv - sd / m).abs() < 1e-12);
 }
+
+/// The tables of a study whose block run is outside the model and whose
+/// ISO cell has one valid realisation: `n/a`, never a NaN, and every run
+/// in `car_runs.csv`.
+#[test]
+fn tables_say_n_a_where_nothing_is_valid() {
+    let m = CarMetrics {
+        peak: [5000.0; 4],
+        rms_dyn: [300.0; 4],
+        damage: [1e20, 1e30],
+        del: [800.0; 2],
+        a_w: 0.5,
+        max_deflection: 0.03,
+        airborne: 0.0,
+    };
+    let bad = CarMetrics {
+        airborne: 0.3,
+        ..m.clone()
+    };
+    let run = |road, seed, model, metrics: &CarMetrics| CarRun {
+        road,
+        seed,
+        speed: 10.0,
+        model,
+        metrics: metrics.clone(),
+    };
+    let mut runs: Vec<CarRun> = CRG_MODELS
+        .iter()
+        .map(|&md| run(CarRoad::Belgian, None, md, &bad))
+        .collect();
+    runs.extend(
+        MODELS
+            .iter()
+            .map(|&md| run(CarRoad::Iso(IsoClass::B), Some(1), md, &m)),
+    );
+    let s = CarStudy {
+        runs,
+        iso_length: 80.0,
+        belgian_length: 6.0,
+        dx: 0.005,
+        seeds: vec![(IsoClass::B, vec![1])],
+    };
+    let t = crate::study::car_report::tables(&s);
+    let csv: Vec<String> = t.iter().map(|t| t.to_csv().unwrap()).collect();
+    let car: Vec<&str> = csv[0].lines().collect();
+    // header, then Belgian 4 models × 3 speeds, then ISO B 3 × 3
+    assert_eq!(car.len(), 1 + 12 + 9);
+    assert!(
+        car[1].starts_with("Belgian block,10,scp,1,0,n/a,n/a"),
+        "{}",
+        car[1]
+    );
+    let iso = car.iter().find(|l| l.starts_with("ISO B,10,scp")).unwrap();
+    assert!(iso.starts_with("ISO B,10,scp,1,1,5000,n/a,"), "{iso}");
+    assert_eq!(csv[1].lines().count(), 1 + 4 + 3);
+    assert!(csv[1].contains("Belgian block,measured,10,dec3d,"));
+    assert!(csv[1].lines().nth(1).unwrap().ends_with(",no"));
+    let md = crate::study::car_report::markdown(&s);
+    assert!(
+        md.contains("| Belgian block | 10 | SCP | 0 of 1 | (5000) |"),
+        "{md}"
+    );
+    assert!(!md.contains("NaN"));
+}
