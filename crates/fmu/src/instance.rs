@@ -5,10 +5,11 @@
 use std::path::{Path, PathBuf};
 
 use envsim::envelope::{EnvelopeSpec, ModelKind};
-use envsim::setup::{RoadKind, SimulationSpec, Tyre, TyreSource};
-use envsim_ringmodel::{AxleMotion, AxleRk4, Integrator, MAX_MASSES, Model, RoadSample, State};
+use envsim::setup::{InPlaneSpec, RoadKind, SimulationSpec, Tyre, TyreSource};
+use envsim_ringmodel::{InPlaneModel, Integrator, MAX_MASSES, Model, idx};
 
 use crate::Error;
+use crate::physics::{Belt, Drive, Physics, Ring};
 use crate::road::{EffectiveRoad, grid_road, read_profile};
 use crate::vars::{Causality, Kind, Start, VARIABLES, Value, index};
 
@@ -22,6 +23,7 @@ const X: usize = index("x");
 const VX: usize = index("vx");
 const Z: usize = index("z");
 const VZ: usize = index("vz");
+const OMEGA: usize = index("omega");
 const FZ: usize = index("fz");
 const FX: usize = index("fx");
 const MY: usize = index("my");
@@ -30,6 +32,7 @@ const BETA: usize = index("beta");
 const DEFLECTION: usize = index("deflection");
 const CONTACT: usize = index("contact");
 const Z_STATIC: usize = index("z_static");
+const OMEGA_FREE: usize = index("omega_free");
 
 /// Where an instance is in the FMI 2.0 co-simulation state machine.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -44,28 +47,13 @@ pub enum Phase {
     Terminated,
 }
 
-/// What the physics needs, built once at initialisation.
-#[derive(Debug, Clone)]
-struct Physics {
-    model: Model,
-    road: EffectiveRoad,
-    /// RK4's stability limit, s.
-    limit: f64,
-    /// The stepper of the last sub-step used (rebuilt when it changes).
-    rk4: Option<AxleRk4>,
-    /// The effective road height at the initial x (the reference of `w`).
-    w_ref: f64,
-}
-
 /// What a step changes (and `fmi2GetFMUstate` saves).
 #[derive(Debug, Clone)]
 struct Dynamic {
     phase: Phase,
     values: Vec<Value>,
     time: f64,
-    state: State,
-    /// The road velocity of the last step (0 at the start), m/s.
-    wdot: f64,
+    belt: Belt,
     /// The outputs no longer follow the inputs (an input was set).
     dirty: bool,
 }
@@ -131,8 +119,7 @@ impl Instance {
                 phase: Phase::Instantiated,
                 values: starts.clone(),
                 time: 0.0,
-                state: State::rest(),
-                wdot: 0.0,
+                belt: Belt::rest(),
                 dirty: true,
             },
             physics: None,
@@ -175,18 +162,26 @@ impl Instance {
     /// initial x. A missing file or a bad parameter is an error naming it.
     pub fn exit_initialization(&mut self) -> Result<(), Error> {
         self.expect("fmi2ExitInitializationMode", &[Phase::Initialization])?;
-        let (physics, r0) = self.build()?;
+        let (mut physics, r0) = self.build()?;
         let x = self.real(X);
         let (w, beta) = physics.road.at(x)?;
-        let state = physics.model.equilibrium(beta)?;
-        let z_static = w + r0 - physics.model.static_tyre_deflection();
-        self.dynamic.values[Z_STATIC] = Value::Real(z_static);
-        self.dynamic.state = state;
-        self.dynamic.wdot = 0.0;
-        self.physics = Some(Physics {
-            w_ref: w,
-            ..physics
-        });
+        physics.w_ref = w;
+        let mut belt = Belt::rest();
+        let (deflection, omega) = match &physics.ring {
+            Ring::Vertical { model, .. } => {
+                belt.state = model.equilibrium(beta)?;
+                (model.static_tyre_deflection(), 0.0)
+            }
+            Ring::InPlane { model, .. } => {
+                belt.ring = model.equilibrium(beta)?;
+                belt.speed = model.speed();
+                (model.chain().static_tyre_deflection(), belt.ring[idx::OR])
+            }
+        };
+        self.dynamic.values[Z_STATIC] = Value::Real(w + r0 - deflection);
+        self.dynamic.values[OMEGA_FREE] = Value::Real(omega);
+        self.dynamic.belt = belt;
+        self.physics = Some(physics);
         self.dynamic.phase = Phase::Stepping;
         self.dynamic.dirty = true;
         Ok(())
@@ -267,22 +262,16 @@ impl Instance {
         };
         let integrator = match self.string(INTEGRATOR) {
             "rk4" => Integrator::Rk4,
+            "implicit" => Integrator::Implicit,
             other => {
                 return Err(Error::Parameter {
                     name: "integrator",
-                    reason: format!(
-                        "{other:?} is not an integrator of the FMU (rk4; implicit is not available below a moving wheel centre)"
-                    ),
+                    reason: format!("{other:?} is not an integrator of the FMU (rk4, implicit)"),
                 });
             }
         };
-        if self.dynamic.values[IN_PLANE] == Value::Boolean(true) {
-            return Err(Error::Parameter {
-                name: "in_plane",
-                reason: "the in-plane ring is not available in the FMU (only the vertical ring)"
-                    .into(),
-            });
-        }
+        let in_plane =
+            (self.dynamic.values[IN_PLANE] == Value::Boolean(true)).then(InPlaneSpec::default);
         let tyre = self.string(TYRE);
         let lower = tyre.to_ascii_lowercase();
         let tyre = if lower.ends_with(".tir") {
@@ -301,6 +290,7 @@ impl Instance {
             // at initialisation (1 m/s standing in for a host at rest)
             speed: if vx.abs() > 0.0 { vx.abs() } else { 1.0 },
             integrator,
+            in_plane,
             ..SimulationSpec::default()
         })
     }
@@ -324,9 +314,6 @@ impl Instance {
         }
         let v = self.real(V_LATERAL);
         let resolved = spec.resolve()?;
-        let Tyre::Vertical(params) = &resolved.tyre else {
-            unreachable!("in_plane is refused above")
-        };
         let env = resolved
             .envelope
             .as_ref()
@@ -345,22 +332,43 @@ impl Instance {
             }
         };
         envsim::pipeline::enough_samples(road.w.len()).map_err(envsim::setup::Error::from)?;
-        let model = Model::new(params)?.at_speed(self.real(VX).abs());
-        if !model.has_top_link() {
-            return Err(Error::Parameter {
-                name: "tyre",
-                reason: "has a free top (a quarter car): the FMU's wheel centre is the top of a fixed-top chain".into(),
-            });
-        }
-        let limit = model.rk4_step_limit()?;
-        // the stepper checks the contact law at the model's speed
-        let rk4 = AxleRk4::new(&model, limit)?;
+        let speed = self.real(VX).abs();
+        let free_top = |has: bool| -> Result<(), Error> {
+            if has {
+                Ok(())
+            } else {
+                Err(Error::Parameter {
+                    name: "tyre",
+                    reason: "has a free top (a quarter car): the FMU's wheel centre is the top of a fixed-top chain".into(),
+                })
+            }
+        };
+        let ring = match &resolved.tyre {
+            Tyre::Vertical(params) => {
+                // the contact law's speed: |vx| at initialisation (its static
+                // compression, the reference of the belt states and of
+                // z_static, depends on it)
+                let model = Model::new(params)?.at_speed(speed);
+                free_top(model.has_top_link())?;
+                Ring::vertical(model, spec.integrator)?
+            }
+            Tyre::InPlane(params) => {
+                if self.real(VX) < 0.0 {
+                    return Err(Error::Parameter {
+                        name: "vx",
+                        reason: "the in-plane ring rolls forward (vx >= 0)".into(),
+                    });
+                }
+                let model = InPlaneModel::new(params, speed)?;
+                free_top(model.chain().has_top_link())?;
+                Ring::in_plane(model, spec.integrator)?
+            }
+        };
         let r0 = resolved.envelope.as_ref().map_or(0.0, |e| e.tyre.r0);
         let physics = Physics {
-            model,
+            ring,
+            integrator: spec.integrator,
             road,
-            limit,
-            rk4: Some(rk4),
             w_ref: 0.0,
         };
         Ok((physics, r0))
@@ -380,47 +388,19 @@ impl Instance {
                 value: t,
             });
         }
-        let (x, vx, z, vz) = (self.real(X), self.real(VX), self.real(Z), self.real(VZ));
-        let z_static = self.real(Z_STATIC);
-        let phys = self.physics.as_mut().expect("initialised");
-        let sub = ((h / phys.limit) - 1e-9).ceil().max(1.0);
-        if sub > 1e6 {
-            return Err(Error::Step { h });
-        }
-        let sub = sub as usize;
-        let hs = h / sub as f64;
-        if phys.rk4.as_ref().is_none_or(|r| r.dt() != hs) {
-            phys.rk4 = Some(AxleRk4::new(&phys.model, hs)?);
-        }
-        let rk4 = phys.rk4.as_ref().expect("built");
-        let mut state = self.dynamic.state;
-        let zt = z - z_static;
-        let road_at = |xk: f64| -> Result<RoadSample, Error> {
-            let (w, beta) = phys.road.at(xk)?;
-            Ok(RoadSample {
-                w: w - phys.w_ref,
-                beta,
-            })
+        let d = Drive {
+            x: self.real(X),
+            vx: self.real(VX),
+            zt: self.real(Z) - self.real(Z_STATIC),
+            vz: self.real(VZ),
+            omega: self.real(OMEGA),
         };
-        let mut from = road_at(x)?;
-        let first = from;
-        let mut to = from;
-        for k in 0..sub {
-            let tk = if k + 1 == sub { h } else { (k + 1) as f64 * hs };
-            to = road_at(x + vx * tk)?;
-            let axle = AxleMotion {
-                z: zt + vz * (k as f64 * hs),
-                v: vz,
-            };
-            rk4.step(&mut state, axle, from, to)?;
-            from = to;
-        }
-        let wdot = (to.w - first.w) / h;
-        let x_end = x + vx * h;
-        self.dynamic.state = state;
-        self.dynamic.wdot = wdot;
+        let phys = self.physics.as_mut().expect("initialised");
+        let mut belt = self.dynamic.belt;
+        phys.step(&mut belt, d, h)?;
+        self.dynamic.belt = belt;
         self.dynamic.time = t + h;
-        self.outputs_at(x_end, zt + vz * h, vz)?;
+        self.outputs_at(d.x + d.vx * h, d.zt + d.vz * h, d.vz)?;
         self.dynamic.dirty = false;
         Ok(())
     }
@@ -430,20 +410,17 @@ impl Instance {
     fn outputs_at(&mut self, x: f64, zt: f64, vt: f64) -> Result<(), Error> {
         let phys = self.physics.as_ref().expect("initialised");
         let (w, beta) = phys.road.at(x)?;
-        let s = &self.dynamic.state;
-        let f = phys
-            .model
-            .axle_forces(zt, vt, &s.z, &s.v, w - phys.w_ref, self.dynamic.wdot, beta);
-        let values = [f.axle, f.road];
+        let f = phys.outputs(&self.dynamic.belt, x, zt, vt, self.real(OMEGA))?;
+        let values = [f.fz, f.fx, f.my, f.road, f.deflection];
         if values.iter().any(|v| !v.is_finite()) {
             return Err(Error::Ring(envsim_ringmodel::Error::NonFinite {
                 t: self.dynamic.time,
             }));
         }
         let out = &mut self.dynamic.values;
-        out[FZ] = Value::Real(f.axle);
-        out[FX] = Value::Real(0.0);
-        out[MY] = Value::Real(0.0);
+        out[FZ] = Value::Real(f.fz);
+        out[FX] = Value::Real(f.fx);
+        out[MY] = Value::Real(f.my);
         out[W] = Value::Real(w);
         out[BETA] = Value::Real(beta);
         out[DEFLECTION] = Value::Real(f.deflection);
@@ -538,6 +515,6 @@ impl Instance {
 
     /// The chain's displacements (m, from the static equilibrium).
     pub fn displacements(&self) -> [f64; MAX_MASSES] {
-        self.dynamic.state.z
+        self.dynamic.belt.state.z
     }
 }

@@ -45,6 +45,7 @@ use std::path::PathBuf;
 pub mod ffi;
 mod instance;
 pub mod pack;
+mod physics;
 pub mod road;
 pub mod vars;
 

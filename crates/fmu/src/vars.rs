@@ -171,7 +171,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         None,
         Start::String("rk4"),
-        "integrator of the belt states: rk4",
+        "integrator of the belt states: rk4 or implicit (trapezoidal)",
     ),
     v(
         "in_plane",
@@ -179,7 +179,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         None,
         Start::Boolean(false),
-        "the in-plane ring (false: the vertical ring)",
+        "the in-plane ring: fx, my, omega (false: the vertical ring)",
     ),
     v(
         "x",
@@ -284,6 +284,14 @@ pub const VARIABLES: &[Variable] = &[
         Some("m"),
         Start::Computed,
         "static ride height: the wheel centre height at rest at the initial x",
+    ),
+    v(
+        "omega_free",
+        Real,
+        Calc,
+        Some("rad/s"),
+        Start::Computed,
+        "free-rolling spin rate at the initial x and vx (in-plane ring; 0 for the vertical ring)",
     ),
 ];
 

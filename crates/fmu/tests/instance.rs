@@ -269,8 +269,14 @@ fn bad_input_is_an_error_naming_it() {
     assert!(e.contains("/no/such/tyre.tir"), "{e}");
     let e = init_err(&[("model", Value::String("dec9".into()))]).to_string();
     assert!(e.starts_with("model: "), "{e}");
-    let e = init_err(&[("in_plane", Value::Boolean(true))]).to_string();
-    assert!(e.starts_with("in_plane: "), "{e}");
+    let e = init_err(&[("integrator", Value::String("euler".into()))]).to_string();
+    assert!(e.starts_with("integrator: "), "{e}");
+    let e = init_err(&[
+        ("in_plane", Value::Boolean(true)),
+        ("vx", Value::Real(-1.0)),
+    ])
+    .to_string();
+    assert!(e.starts_with("vx: "), "{e}");
     let e = init_err(&[
         ("road", Value::String(CRG.into())),
         ("v_lateral", Value::Real(50.0)),

@@ -63,8 +63,8 @@ pub use inplane::{
 };
 pub use law::{BottomingForm, DEFAULT_LONGVL, VerticalLaw};
 pub use model::{
-    AxleForces, AxleMotion, AxleRk4, CornerForces, CornerRoad, CornerTop, LinearSystem, Model,
-    Modes, State,
+    AxleForces, AxleInPlane, AxleMotion, AxleRk4, AxleStepper, CornerForces, CornerRoad, CornerTop,
+    InPlaneAxleForces, LinearSystem, Model, Modes, State, shift_speed,
 };
 pub use params::{
     ContactParams, MAX_MASSES, MassParams, PRESETS, STANDARD_GRAVITY, TopKind, TopParams,

@@ -97,6 +97,12 @@ pub struct InPlaneModel {
     pub(super) chain: Model,
     pub(super) speed: f64,
     pub(super) frozen: bool,
+    /// The rim's spin is prescribed (`Ω̇_r = 0`; [`InPlaneModel::driven`]).
+    pub(super) driven: bool,
+    /// The wheel centre's vertical velocity, m/s (0 on a fixed axle; the
+    /// belt's states are measured from the wheel centre, the slip velocity
+    /// takes the belt's velocity over the road).
+    pub(super) axle_vz: f64,
     pub(super) n_states: usize,
     pub(super) m_b: f64,
     pub(super) kx: f64,
@@ -160,6 +166,8 @@ impl InPlaneModel {
             chain,
             speed,
             frozen: false,
+            driven: false,
+            axle_vz: 0.0,
             n_states,
             kx,
             cx,
@@ -187,6 +195,43 @@ impl InPlaneModel {
     pub fn frozen(mut self) -> Self {
         self.frozen = true;
         self
+    }
+
+    /// The same model with the rim's spin `Ω_r` prescribed instead of free
+    /// rolling: `Ω̇_r = 0` inside a step, the caller sets `Ω_r` (the state
+    /// [`idx::OR`]) between steps — a wheel centre driven by a host.
+    pub fn driven(mut self) -> Self {
+        self.driven = true;
+        self
+    }
+
+    /// The forward speed `V` (m/s, finite, ≥ 0) and the wheel centre's
+    /// vertical velocity `vz` (m/s) of the next steps: the slip velocity
+    /// `V_sx = (V + ẋ_b) cos α + (ż_b + vz) sin α − r_e Ω_b`, the
+    /// relaxation `V/σ` and the free radius `R_Ω(V)` follow; the vertical
+    /// chain's contact law keeps the speed it was built at (as
+    /// [`InPlaneModel::new`]). A value that is not finite is refused.
+    pub fn set_motion(&mut self, speed: f64, vz: f64) -> Result<(), Error> {
+        for (name, value) in [("speed", speed), ("vz", vz)] {
+            if !value.is_finite() || (name == "speed" && speed < 0.0) {
+                return Err(Error::InvalidOption {
+                    name,
+                    value,
+                    reason: "must be a finite number (the speed >= 0)",
+                });
+            }
+        }
+        self.axle_vz = vz;
+        if speed.to_bits() != self.speed.to_bits() {
+            self.speed = speed;
+            self.inv[4] = speed / self.params.relaxation_length;
+            if let (Radius::Deflection { r_omega, .. }, Some(law)) =
+                (&mut self.radius, &self.params.effective_radius)
+            {
+                *r_omega = law.free_radius(speed);
+            }
+        }
+        Ok(())
     }
 
     /// The parameters.
@@ -402,17 +447,31 @@ impl InPlaneModel {
         let torque = self.kt * y[idx::PHI] + self.ct * rel;
         out[idx::PHI] = rel;
         out[idx::OB] = (-torque - r * f.ft) * self.inv[1];
-        out[idx::OR] = torque * self.inv[2];
-        let vsx = (self.speed + y[idx::VX]) * cos + y[idx::VZ] * sin - r * y[idx::OB];
+        out[idx::OR] = if self.driven {
+            0.0
+        } else {
+            torque * self.inv[2]
+        };
+        let vsx =
+            (self.speed + y[idx::VX]) * cos + (y[idx::VZ] + self.axle_vz) * sin - r * y[idx::OB];
         out[idx::U] = -vsx - self.inv[4] * y[idx::U];
         (f, r)
+    }
+
+    /// The wind-up torque the sidewall applies to the rim, N·m
+    /// (`k_bθ φ + c_bθ (Ω_b − Ω_r)`, positive spinning the rim forward).
+    pub fn rim_torque(&self, y: &InPlaneState) -> f64 {
+        if self.frozen {
+            return 0.0;
+        }
+        self.kt * y[idx::PHI] + self.ct * (y[idx::OB] - y[idx::OR])
     }
 
     /// Force on the body from the tyre: `(horizontal, vertical)`, N — the
     /// fore-aft axle link (the sidewall's fore-aft force when the hub is
     /// held) and the chain's top link ([`Model::static_top_force`] plus the
     /// deviation).
-    pub(crate) fn axle_forces(&self, y: &InPlaneState, fzv: f64) -> (f64, f64) {
+    pub fn axle_forces(&self, y: &InPlaneState, fzv: f64) -> (f64, f64) {
         let mut z = [0.0; MAX_MASSES];
         let mut v = [0.0; MAX_MASSES];
         self.chain_state(y, &mut z, &mut v);

@@ -43,6 +43,21 @@ impl InPlaneStepper {
     /// with [`Error::Rk4Unstable`]; `exact` is refused (the in-plane model is
     /// not linear).
     pub fn new(model: &InPlaneModel, integrator: Integrator, h: f64) -> Result<Self, Error> {
+        let limit = match integrator {
+            Integrator::Rk4 if h.is_finite() && h > 0.0 => model.rk4_step_limit()?,
+            _ => f64::INFINITY,
+        };
+        Self::with_limit(model, integrator, h, limit)
+    }
+
+    /// [`InPlaneStepper::new`] with RK4's stability limit `limit` (s) of
+    /// this model already known ([`InPlaneModel::rk4_step_limit`]).
+    pub(crate) fn with_limit(
+        model: &InPlaneModel,
+        integrator: Integrator,
+        h: f64,
+        limit: f64,
+    ) -> Result<Self, Error> {
         if !(h.is_finite() && h > 0.0) {
             return Err(Error::InvalidOption {
                 name: "dt",
@@ -52,7 +67,6 @@ impl InPlaneStepper {
         }
         match integrator {
             Integrator::Rk4 => {
-                let limit = model.rk4_step_limit()?;
                 if h > limit {
                     return Err(Error::Rk4Unstable { dt: h, limit });
                 }
@@ -75,6 +89,16 @@ impl InPlaneStepper {
     /// The model.
     pub fn model(&self) -> &InPlaneModel {
         &self.model
+    }
+
+    /// The model, to change its motion ([`InPlaneModel::set_motion`]).
+    pub(crate) fn model_mut(&mut self) -> &mut InPlaneModel {
+        &mut self.model
+    }
+
+    /// The step, s.
+    pub fn dt(&self) -> f64 {
+        self.h
     }
 
     /// One step `h`, the road linear in time from `from` to `to` (heights

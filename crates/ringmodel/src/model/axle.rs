@@ -8,7 +8,7 @@
 use super::{Input, Model, State};
 use crate::Error;
 use crate::params::MAX_MASSES;
-use crate::step::RoadSample;
+use crate::step::{Implicit, Integrator, Method, RoadSample};
 
 /// The wheel centre over one step: its displacement from its static
 /// position at the start of the step (m, up) and its velocity (m/s),
@@ -137,6 +137,18 @@ impl AxleRk4 {
     /// top link (a free top, [`Error::InvalidParameter`] `top.kind`), and
     /// a contact law no residual spring follows at the model's speed.
     pub fn new(model: &Model, h: f64) -> Result<Self, Error> {
+        let limit = if h.is_finite() && h > 0.0 {
+            model.rk4_step_limit()?
+        } else {
+            f64::INFINITY
+        };
+        AxleRk4::with_limit(model, h, limit)
+    }
+
+    /// [`AxleRk4::new`] with the model's stability limit `limit` (s,
+    /// [`Model::rk4_step_limit`]) already known: no eigen decomposition, so
+    /// a host that changes its step pays the limit once per model.
+    pub fn with_limit(model: &Model, h: f64, limit: f64) -> Result<Self, Error> {
         if !model.has_top_link() {
             return Err(Error::InvalidParameter {
                 key: "top.kind".into(),
@@ -144,7 +156,10 @@ impl AxleRk4 {
                 reason: "is free: a prescribed wheel centre needs the chain's top link (a fixed top)",
             });
         }
-        crate::Rk4::new(model, h)?;
+        crate::step::check_dt(h)?;
+        if h > limit {
+            return Err(Error::Rk4Unstable { dt: h, limit });
+        }
         model.check_law()?;
         Ok(AxleRk4 {
             model: model.clone(),
@@ -220,6 +235,109 @@ impl AxleRk4 {
         if (0..n).any(|j| !(state.z[j].is_finite() && state.v[j].is_finite())) {
             return Err(Error::NonFinite { t: state.t });
         }
+        Ok(())
+    }
+}
+
+/// The project's integrators below a prescribed wheel centre: [`AxleRk4`],
+/// or the trapezoidal rule ([`Implicit`]) in the wheel centre's frame.
+/// Within a step the wheel centre moves at a constant velocity, so that
+/// frame is inertial: the chain's displacements and velocities measured
+/// from the wheel centre obey the fixed-axle equations on the road height
+/// relative to it (`w − z_t`, linear in time over the step). The trapezoidal
+/// step is [`Implicit`]'s on those, with its contact active set; a wheel
+/// centre at rest is [`Implicit`]'s step bit for bit.
+///
+/// ```
+/// use envsim_ringmodel::{AxleMotion, AxleStepper, Implicit, Integrator, Method, Model,
+///     RoadSample, State, TyreParams};
+/// let model = Model::new(&TyreParams::tno_205_60_r15()).unwrap();
+/// let limit = model.rk4_step_limit().unwrap();
+/// let imp = AxleStepper::new(&model, Integrator::Implicit, 1e-3, limit).unwrap();
+/// let (mut a, mut b) = (State::rest(), State::rest());
+/// let bump = RoadSample { w: 0.002, beta: 0.1 };
+/// imp.step(&mut a, AxleMotion::default(), RoadSample::default(), bump).unwrap();
+/// Implicit::new(&model, 1e-3).unwrap().step(&mut b, RoadSample::default(), bump).unwrap();
+/// assert_eq!(a.z, b.z);
+/// ```
+#[derive(Debug, Clone)]
+pub enum AxleStepper {
+    /// Classic RK4 below the moving wheel centre.
+    Rk4(AxleRk4),
+    /// The trapezoidal rule in the wheel centre's frame.
+    Implicit(Implicit),
+}
+
+impl AxleStepper {
+    /// A stepper of step `h` (s) with `integrator` (`rk4` within `rk4_limit`,
+    /// the model's [`Model::rk4_step_limit`]; `implicit` at any step; the
+    /// exact discretisation is refused: the top moves). Needs a fixed top.
+    pub fn new(
+        model: &Model,
+        integrator: Integrator,
+        h: f64,
+        rk4_limit: f64,
+    ) -> Result<Self, Error> {
+        match integrator {
+            Integrator::Rk4 => Ok(AxleStepper::Rk4(AxleRk4::with_limit(model, h, rk4_limit)?)),
+            Integrator::Implicit => {
+                // the same checks as RK4's but the stability limit
+                AxleRk4::with_limit(model, h, f64::INFINITY)?;
+                Ok(AxleStepper::Implicit(Implicit::new(model, h)?))
+            }
+            Integrator::Exact => Err(Error::ExactNotApplicable {
+                t: 0.0,
+                reason: "(below a moving wheel centre)",
+            }),
+        }
+    }
+
+    /// The step, s.
+    pub fn dt(&self) -> f64 {
+        match self {
+            AxleStepper::Rk4(r) => r.dt(),
+            AxleStepper::Implicit(i) => i.dt(),
+        }
+    }
+
+    /// Advances `state` (and its time) by one step, the wheel centre moving
+    /// as `axle`, the road linear in time from `from` to `to`.
+    pub fn step(
+        &self,
+        state: &mut State,
+        axle: AxleMotion,
+        from: RoadSample,
+        to: RoadSample,
+    ) -> Result<(), Error> {
+        let imp = match self {
+            AxleStepper::Rk4(r) => return r.step(state, axle, from, to),
+            AxleStepper::Implicit(i) => i,
+        };
+        let h = imp.dt();
+        let n = imp.model().n;
+        let (zt0, zt1, vt) = (axle.z, axle.z + h * axle.v, axle.v);
+        let mut rel = *state;
+        for j in 0..n {
+            rel.z[j] -= zt0;
+            rel.v[j] -= vt;
+        }
+        let (f, t) = (
+            RoadSample {
+                w: from.w - zt0,
+                beta: from.beta,
+            },
+            RoadSample {
+                w: to.w - zt1,
+                beta: to.beta,
+            },
+        );
+        imp.step(&mut rel, f, t)?;
+        for j in 0..n {
+            state.z[j] = rel.z[j] + zt1;
+            state.v[j] = rel.v[j] + vt;
+        }
+        state.contact = rel.contact;
+        state.t = rel.t;
         Ok(())
     }
 }

@@ -13,6 +13,7 @@ use crate::law::{Bottoming, Law};
 use crate::params::{MAX_MASSES, TopKind, TyreParams};
 
 mod axle;
+mod axle_inplane;
 mod bottoming;
 mod contact;
 mod corner;
@@ -20,7 +21,8 @@ mod forces;
 mod frf;
 mod linear;
 
-pub use axle::{AxleForces, AxleMotion, AxleRk4};
+pub use axle::{AxleForces, AxleMotion, AxleRk4, AxleStepper};
+pub use axle_inplane::{AxleInPlane, InPlaneAxleForces, shift_speed};
 pub use corner::{CornerForces, CornerRoad, CornerTop};
 pub(crate) use linear::{rk4_amplification, rk4_radius};
 

@@ -145,7 +145,7 @@ pub trait Method {
 }
 
 /// Checks a step `h`: finite and > 0.
-fn check_dt(h: f64) -> Result<(), Error> {
+pub(crate) fn check_dt(h: f64) -> Result<(), Error> {
     if !(h.is_finite() && h > 0.0) {
         return Err(Error::InvalidOption {
             name: "dt",
