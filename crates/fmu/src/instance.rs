@@ -49,18 +49,18 @@ pub enum Phase {
 
 /// What a step changes (and `fmi2GetFMUstate` saves).
 #[derive(Debug, Clone)]
-struct Dynamic {
-    phase: Phase,
-    values: Vec<Value>,
-    time: f64,
-    belt: Belt,
+pub(crate) struct Dynamic {
+    pub phase: Phase,
+    pub values: Vec<Value>,
+    pub time: f64,
+    pub belt: Belt,
     /// The outputs no longer follow the inputs (an input was set).
-    dirty: bool,
+    pub dirty: bool,
 }
 
 /// A saved state ([`Instance::save`]).
 #[derive(Debug, Clone)]
-pub struct Snapshot(Dynamic);
+pub struct Snapshot(pub(crate) Dynamic);
 
 /// One FMU instance: the table's values, the phase, the physics.
 #[derive(Debug, Clone)]
@@ -162,11 +162,11 @@ impl Instance {
     /// initial x. A missing file or a bad parameter is an error naming it.
     pub fn exit_initialization(&mut self) -> Result<(), Error> {
         self.expect("fmi2ExitInitializationMode", &[Phase::Initialization])?;
-        let (mut physics, r0) = self.build()?;
+        let (physics, r0) = self.build()?;
         let x = self.real(X);
         let (w, beta) = physics.road.at(x)?;
-        physics.w_ref = w;
         let mut belt = Belt::rest();
+        belt.w_ref = w;
         let (deflection, omega) = match &physics.ring {
             Ring::Vertical { model, .. } => {
                 belt.state = model.equilibrium(beta)?;
@@ -369,7 +369,6 @@ impl Instance {
             ring,
             integrator: spec.integrator,
             road,
-            w_ref: 0.0,
         };
         Ok((physics, r0))
     }
@@ -500,14 +499,33 @@ impl Instance {
         Snapshot(self.dynamic.clone())
     }
 
-    /// `fmi2SetFMUstate`: back to a saved state of this instance (or of one
-    /// with the same physics).
+    /// `fmi2SetFMUstate`: back to a saved state of this instance, of one
+    /// with the same parameters, or (into an instance not yet initialised,
+    /// e.g. a fresh one) a state with its parameters: the physics is then
+    /// built from the saved parameters.
     pub fn restore(&mut self, s: &Snapshot) -> Result<(), Error> {
-        if s.0.phase == Phase::Stepping && self.physics.is_none() {
-            return Err(Error::Phase {
-                call: "fmi2SetFMUstate of an initialised state",
-                phase: self.dynamic.phase,
-            });
+        if matches!(s.0.phase, Phase::Stepping | Phase::Terminated) {
+            if self.physics.is_some() {
+                for (i, var) in VARIABLES.iter().enumerate() {
+                    if var.causality == Causality::Parameter
+                        && self.dynamic.values[i] != s.0.values[i]
+                    {
+                        return Err(Error::Parameter {
+                            name: var.name,
+                            reason: "the state was saved with another value of it".into(),
+                        });
+                    }
+                }
+            } else {
+                let mine = std::mem::replace(&mut self.dynamic.values, s.0.values.clone());
+                match self.build() {
+                    Ok((physics, _)) => self.physics = Some(physics),
+                    Err(e) => {
+                        self.dynamic.values = mine;
+                        return Err(e);
+                    }
+                }
+            }
         }
         self.dynamic = s.0.clone();
         Ok(())

@@ -47,6 +47,7 @@ mod instance;
 pub mod pack;
 mod physics;
 pub mod road;
+mod serial;
 pub mod vars;
 
 pub use instance::{Instance, Phase, Snapshot};
@@ -131,6 +132,13 @@ pub enum Error {
     NotSettable {
         /// The variable.
         name: &'static str,
+    },
+    /// A serialised FMU state that is not one of this FMU's (or is
+    /// truncated or garbled).
+    #[error("serialized FMU state: {reason}")]
+    SerializedState {
+        /// What is wrong with it.
+        reason: String,
     },
     /// A C argument that is not usable (a null pointer, a string not UTF-8).
     #[error("{0}")]

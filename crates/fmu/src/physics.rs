@@ -44,6 +44,9 @@ pub(crate) struct Belt {
     pub speed: f64,
     /// The road velocity of the last step (0 at the start), m/s.
     pub wdot: f64,
+    /// The effective road height at the initial x (the reference of the
+    /// belt's heights), m.
+    pub w_ref: f64,
 }
 
 impl Belt {
@@ -54,6 +57,7 @@ impl Belt {
             ring: [0.0; MAX_STATES],
             speed: 0.0,
             wdot: 0.0,
+            w_ref: 0.0,
         }
     }
 }
@@ -89,8 +93,6 @@ pub(crate) struct Physics {
     pub ring: Ring,
     pub integrator: Integrator,
     pub road: EffectiveRoad,
-    /// The effective road height at the initial x (the reference of `w`).
-    pub w_ref: f64,
 }
 
 fn limit_of(
@@ -130,14 +132,6 @@ impl Ring {
 }
 
 impl Physics {
-    fn road_at(&self, x: f64) -> Result<RoadSample, Error> {
-        let (w, beta) = self.road.at(x)?;
-        Ok(RoadSample {
-            w: w - self.w_ref,
-            beta,
-        })
-    }
-
     /// One communication step `h` (s) of `belt` driven as `d`: the fewest
     /// equal sub-steps within the stable step (one for the implicit rule).
     pub fn step(&mut self, belt: &mut Belt, d: Drive, h: f64) -> Result<(), Error> {
@@ -173,7 +167,7 @@ impl Physics {
         }
         let sub = sub as usize;
         let hs = h / sub as f64;
-        let (road, w_ref) = (&self.road, self.w_ref);
+        let (road, w_ref) = (&self.road, belt.w_ref);
         let road_at = |k: usize| -> Result<RoadSample, Error> {
             let t = if k == sub { h } else { k as f64 * hs };
             let (w, beta) = road.at(d.x + d.vx * t)?;
@@ -232,7 +226,11 @@ impl Physics {
         vt: f64,
         omega: f64,
     ) -> Result<Outputs, Error> {
-        let road = self.road_at(x)?;
+        let (w, beta) = self.road.at(x)?;
+        let road = RoadSample {
+            w: w - belt.w_ref,
+            beta,
+        };
         Ok(match &self.ring {
             Ring::Vertical { model, .. } => {
                 let s = &belt.state;

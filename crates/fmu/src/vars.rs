@@ -69,7 +69,7 @@ pub enum Value {
 }
 
 impl Value {
-    fn kind(&self) -> Kind {
+    pub(crate) fn kind(&self) -> Kind {
         match self {
             Value::Real(_) => Kind::Real,
             Value::Integer(_) => Kind::Integer,
@@ -421,7 +421,7 @@ pub fn model_description(starts: &[(&str, Value)]) -> Result<String, Error> {
     x.push_str(&format!(
         "  <CoSimulation modelIdentifier=\"{MODEL_IDENTIFIER}\" \
          canHandleVariableCommunicationStepSize=\"true\" canGetAndSetFMUstate=\"true\" \
-         canSerializeFMUstate=\"false\" providesDirectionalDerivative=\"false\"/>\n"
+         canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\"/>\n"
     ));
     x.push_str("  <UnitDefinitions>\n");
     for (name, base) in UNITS {

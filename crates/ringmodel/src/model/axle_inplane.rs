@@ -187,3 +187,162 @@ pub fn shift_speed(model: &InPlaneModel, y: &mut InPlaneState, dv: f64) {
         y[i + 1] -= dv;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{AxleStepper, InPlaneParams, Method, Model, Rk4, State, TyreParams};
+
+    /// The wheel centre at the host's points `t_k = k H`: a 1 mm, 25 Hz
+    /// bounce, linear between them (as a host's inputs move it).
+    fn axle(k: usize, big_h: f64) -> AxleMotion {
+        let z = |k: usize| 0.001 * (2.0 * std::f64::consts::PI * 25.0 * k as f64 * big_h).sin();
+        AxleMotion {
+            z: z(k),
+            v: (z(k + 1) - z(k)) / big_h,
+        }
+    }
+
+    const BIG_H: f64 = 1e-3;
+    const HOST_STEPS: usize = 40;
+
+    /// The vertical chain's displacements after the run, `m` sub-steps per
+    /// host step.
+    fn chain(integrator: Integrator, m: usize) -> f64 {
+        let model = Model::new(&TyreParams::tno_205_60_r15()).unwrap();
+        let limit = model.rk4_step_limit().unwrap();
+        let h = BIG_H / m as f64;
+        let s = AxleStepper::new(&model, integrator, h, limit).unwrap();
+        let mut state = State::rest();
+        for k in 0..HOST_STEPS {
+            let a = axle(k, BIG_H);
+            for j in 0..m {
+                let at = AxleMotion {
+                    z: a.z + a.v * (j as f64 * h),
+                    v: a.v,
+                };
+                s.step(&mut state, at, RoadSample::default(), RoadSample::default())
+                    .unwrap();
+            }
+        }
+        state.z[..model.n_masses()].iter().sum()
+    }
+
+    /// The in-plane belt after the run with the rim braked 2 % below its
+    /// free-rolling spin.
+    fn ring(integrator: Integrator, m: usize) -> f64 {
+        let model = InPlaneModel::new(&InPlaneParams::tno_205_60_r15(), 20.0)
+            .unwrap()
+            .driven();
+        let limit = model.rk4_step_limit().unwrap();
+        let h = BIG_H / m as f64;
+        let mut s = AxleInPlane::new(&model, integrator, h, limit).unwrap();
+        let mut y = model.equilibrium(0.0).unwrap();
+        let omega = 0.98 * y[idx::OR];
+        for k in 0..HOST_STEPS {
+            let a = axle(k, BIG_H);
+            for j in 0..m {
+                let at = AxleMotion {
+                    z: a.z + a.v * (j as f64 * h),
+                    v: a.v,
+                };
+                s.step(
+                    &mut y,
+                    at,
+                    omega,
+                    RoadSample::default(),
+                    RoadSample::default(),
+                )
+                .unwrap();
+            }
+        }
+        s.forces(&y, axle(HOST_STEPS, BIG_H), RoadSample::default(), 0.0)
+            .fx
+    }
+
+    /// Observed orders `log2(e(m) / e(2m))` of the differences from a fine
+    /// RK4 reference.
+    fn orders(
+        run: &dyn Fn(Integrator, usize) -> f64,
+        integrator: Integrator,
+        ms: &[usize],
+    ) -> Vec<f64> {
+        let reference = run(Integrator::Rk4, 256);
+        let e: Vec<f64> = ms
+            .iter()
+            .map(|&m| (run(integrator, m) - reference).abs())
+            .collect();
+        e.windows(2).map(|p| (p[0] / p[1]).log2()).collect()
+    }
+
+    #[test]
+    fn rk4_and_the_trapezoidal_rule_converge_at_their_orders_below_a_moving_axle() {
+        for (name, run) in [
+            ("chain", &chain as &dyn Fn(Integrator, usize) -> f64),
+            ("ring", &ring),
+        ] {
+            let rk4 = orders(run, Integrator::Rk4, &[8, 16, 32]);
+            let imp = orders(run, Integrator::Implicit, &[8, 16, 32, 64]);
+            assert!(
+                rk4.iter().all(|p| (3.5..4.5).contains(p)),
+                "{name} rk4: {rk4:?}"
+            );
+            assert!(
+                imp.iter().all(|p| (1.8..2.2).contains(p)),
+                "{name} trapezoidal: {imp:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn an_axle_at_rest_is_the_fixed_axle() {
+        // the vertical chain: RK4 and the trapezoidal rule, bit for bit
+        let model = Model::new(&TyreParams::tno_205_60_r15()).unwrap();
+        let limit = model.rk4_step_limit().unwrap();
+        let bump = RoadSample {
+            w: 0.002,
+            beta: 0.1,
+        };
+        for integrator in [Integrator::Rk4, Integrator::Implicit] {
+            let s = AxleStepper::new(&model, integrator, 1e-4, limit).unwrap();
+            let (mut a, mut b) = (State::rest(), State::rest());
+            s.step(&mut a, AxleMotion::default(), RoadSample::default(), bump)
+                .unwrap();
+            match integrator {
+                Integrator::Rk4 => {
+                    Rk4::new(&model, 1e-4)
+                        .unwrap()
+                        .step(&mut b, RoadSample::default(), bump)
+                }
+                _ => crate::Implicit::new(&model, 1e-4).unwrap().step(
+                    &mut b,
+                    RoadSample::default(),
+                    bump,
+                ),
+            }
+            .unwrap();
+            assert_eq!(a, b, "{integrator:?}");
+        }
+        // the in-plane ring with the rim at its spin: a rim too heavy to
+        // change it (its Ω̇_r h is below the last bit of Ω_r)
+        let mut p = InPlaneParams::tno_205_60_r15();
+        p.rim_iyy = 1e30;
+        let free = InPlaneModel::new(&p, 20.0).unwrap();
+        let fixed = InPlaneStepper::new(&free, Integrator::Rk4, 1e-4).unwrap();
+        let limit = free.clone().driven().rk4_step_limit().unwrap();
+        let mut s = AxleInPlane::new(&free, Integrator::Rk4, 1e-4, limit).unwrap();
+        let (mut a, mut b) = (
+            free.equilibrium(0.1).unwrap(),
+            free.equilibrium(0.1).unwrap(),
+        );
+        let omega = a[idx::OR];
+        let tilt = RoadSample { w: 0.0, beta: 0.1 };
+        for _ in 0..50 {
+            s.step(&mut a, AxleMotion::default(), omega, tilt, bump)
+                .unwrap();
+            fixed.step(&mut b, tilt, bump).unwrap();
+        }
+        assert_eq!(b[idx::OR], omega);
+        assert_eq!(a[..free.n_states()], b[..free.n_states()]);
+    }
+}
