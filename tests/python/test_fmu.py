@@ -47,6 +47,7 @@ DOCUMENTED = {
     "deflection": ("output", "m"),
     "contact": ("output", None),
     "z_static": ("calculatedParameter", "m"),
+    "omega_free": ("calculatedParameter", "rad/s"),
 }
 
 

@@ -19,6 +19,8 @@ Examples:
     --preset tno-205-60-r15 -o out-belgian.fmu
   envsim fmu --road examples/data/road.rdf --model scp \\
     --params examples/data/tno-205-60-r15.toml -o out-rdf.fmu
+  envsim fmu --road examples/data/road.csv --in-plane --integrator implicit \\
+    --tir examples/data/tno_205_60r15.tir -o out-inplane.fmu
 
 The FMU (FMI 2.0 co-simulation, linux64) holds modelDescription.xml, the
 binary binaries/linux64/envsim_fmu.so and the road and tyre files in
@@ -26,7 +28,9 @@ resources/. Parameters road, v_lateral, model, tyre, integrator, in_plane;
 inputs x, vx, z, vz, omega (wheel centre: position along the road, its
 rate, height above the road's datum, its rate; spin rate); outputs fz, fx,
 my, w, beta, deflection, contact; z_static the wheel centre's height at
-rest. See docs/fmu.md.";
+rest, omega_free its free-rolling spin (in-plane ring). --in-plane and
+--integrator set the start values of in_plane and integrator (a host may
+still change them before initialisation). See docs/fmu.md.";
 
 /// The envelope models the FMU runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -39,6 +43,15 @@ pub enum FmuModel {
     Dec,
     /// Tandem cams across the tyre's width (a .crg grid road).
     Dec3d,
+}
+
+/// The integrators the FMU runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FmuIntegrator {
+    /// Classic RK4, sub-stepped within its stable step.
+    Rk4,
+    /// The trapezoidal rule (one step per communication step).
+    Implicit,
 }
 
 /// Arguments of `envsim fmu`.
@@ -69,6 +82,13 @@ pub struct FmuArgs {
     /// Parameter preset (default tno-205-60-r15; a fixed axle).
     #[arg(long, value_name = "NAME")]
     pub preset: Option<String>,
+    /// The in-plane ring (fx, my; the host drives the wheel's spin omega):
+    /// the start value of in_plane.
+    #[arg(long)]
+    pub in_plane: bool,
+    /// Integrator of the belt states: the start value of integrator.
+    #[arg(long, value_enum, default_value = "rk4")]
+    pub integrator: FmuIntegrator,
     /// The FMU's binary (default: libenvsim_fmu.so beside this program, as
     /// `cargo build -p envsim-fmu` leaves it).
     #[arg(long, value_name = "FILE.so")]
@@ -175,6 +195,17 @@ pub fn run(a: FmuArgs) -> Result<()> {
         ("v_lateral", Value::Real(a.v)),
         ("model", Value::String(model.into())),
         ("tyre", Value::String(tyre)),
+        ("in_plane", Value::Boolean(a.in_plane)),
+        (
+            "integrator",
+            Value::String(
+                match a.integrator {
+                    FmuIntegrator::Rk4 => "rk4",
+                    FmuIntegrator::Implicit => "implicit",
+                }
+                .into(),
+            ),
+        ),
     ];
     // The FMU must initialise: the files read, the tyre at rest at the
     // road's start (the checks the host's fmi2ExitInitializationMode runs),

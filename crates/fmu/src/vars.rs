@@ -195,7 +195,7 @@ pub const VARIABLES: &[Variable] = &[
         Input,
         Some("m/s"),
         Start::Real(0.0),
-        "wheel centre forward velocity",
+        "wheel centre forward velocity (the in-plane ring's speed V: >= 0, read each step)",
     ),
     v(
         "z",
@@ -219,7 +219,7 @@ pub const VARIABLES: &[Variable] = &[
         Input,
         Some("rad/s"),
         Start::Real(0.0),
-        "wheel spin rate (used by the in-plane ring only)",
+        "spin rate of the rim, positive rolling forward (drives the in-plane ring's rim; the vertical ring does not read it)",
     ),
     v(
         "fz",
@@ -227,7 +227,7 @@ pub const VARIABLES: &[Variable] = &[
         Output,
         Some("N"),
         Start::Computed,
-        "vertical force of the tyre on the wheel centre (up)",
+        "vertical force of the tyre on the wheel centre, up (a fixed-axle run's f_axle)",
     ),
     v(
         "fx",
@@ -235,7 +235,7 @@ pub const VARIABLES: &[Variable] = &[
         Output,
         Some("N"),
         Start::Computed,
-        "longitudinal force of the tyre on the wheel centre (forward; 0 for the vertical ring)",
+        "longitudinal force of the tyre on the wheel centre, forward (the in-plane run's f_axle_x; 0 for the vertical ring)",
     ),
     v(
         "my",
@@ -243,7 +243,7 @@ pub const VARIABLES: &[Variable] = &[
         Output,
         Some("N.m"),
         Start::Computed,
-        "spin moment on the wheel centre (0 for the vertical ring)",
+        "spin moment of the tyre on the rim, positive spinning it forward (the sidewall's wind-up torque; 0 for the vertical ring)",
     ),
     v(
         "w",
@@ -313,6 +313,25 @@ pub const fn index(name: &str) -> usize {
         i += 1;
     }
     panic!("no such variable")
+}
+
+/// The variable table as Markdown (docs/fmu.md's "Interface" table, a
+/// test keeps the page equal to it): name, causality, type and unit, what it is.
+pub fn markdown_table() -> String {
+    let mut out = String::from("| name | causality | type, unit | meaning |\n|---|---|---|---|\n");
+    for v in VARIABLES {
+        let ty = match v.unit {
+            Some(u) => format!("{}, {u}", v.kind.name()),
+            None => v.kind.name().to_string(),
+        };
+        out.push_str(&format!(
+            "| `{}` | {} | {ty} | {} |\n",
+            v.name,
+            v.causality.name(),
+            v.description
+        ));
+    }
+    out
 }
 
 /// The model identifier: the binary is `binaries/linux64/envsim_fmu.so`.

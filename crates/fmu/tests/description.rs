@@ -123,3 +123,14 @@ fn the_packed_start_values_round_trip_and_an_instance_starts_from_them() {
     assert_eq!(f.get(vr, Kind::Real).unwrap(), &Value::Real(-0.25));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_docs_table_is_the_variable_table() {
+    let page =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/fmu.md")).unwrap();
+    let table = envsim_fmu::vars::markdown_table();
+    assert!(
+        page.contains(&table),
+        "docs/fmu.md's Interface table is not envsim_fmu::vars::markdown_table(); paste:\n{table}"
+    );
+}

@@ -472,6 +472,8 @@ pub fn table(cmd: &str, f: &Files) -> Option<Table> {
                 ("tir", row(Some(&f.tir))),
                 ("params", row(Some(&toml))),
                 ("preset", row(Some("seed"))),
+                ("in-plane", row(None)),
+                ("integrator", row(Some("implicit"))),
                 ("lib", row(Some(&f.tir))),
                 ("output", row(Some("other.fmu"))),
             ]);
