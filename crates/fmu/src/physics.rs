@@ -1,19 +1,56 @@
 //! The tyre below the wheel centre, built at initialisation: the vertical
 //! ring ([`AxleStepper`]) or the in-plane ring ([`AxleInPlane`]), the
-//! effective road, and the steppers cached per speed and step size (the
-//! RK4 stability limit, an eigen decomposition, is computed once per model
-//! and speed, not per step size).
+//! effective road, and the steppers cached per step size (the RK4
+//! stability limit, an eigen decomposition, is computed once per model —
+//! for the in-plane ring once per band of speeds — not per step).
 
 use envsim_ringmodel::{
     AxleInPlane, AxleMotion, AxleStepper, InPlaneModel, InPlaneState, Integrator, MAX_STATES,
     Model, RoadSample, State, idx, shift_speed,
 };
 
+use std::collections::BTreeMap;
+
 use crate::Error;
 use crate::road::EffectiveRoad;
 
 /// Most sub-steps of one communication step.
 const MAX_SUB: f64 = 1e6;
+
+/// The in-plane ring's RK4 stability limit depends on the speed (the slip's
+/// relaxation `V/σ`, the free radius): it is computed at the edges of bands
+/// of speeds `BAND0 · BAND^k .. BAND0 · BAND^(k+1)` (one band below
+/// `BAND0`), and a band's limit is `SAFETY` times the smaller edge's, so a
+/// host changing `vx` every step pays an eigen decomposition only when the
+/// speed enters a new band (measured: 0.38 ms per limit on this model).
+const BAND0: f64 = 0.1;
+const BAND: f64 = 1.05;
+const SAFETY: f64 = 0.98;
+
+/// The band of `speed` (m/s, ≥ 0); -1 below `BAND0`.
+fn band(speed: f64) -> i32 {
+    if speed < BAND0 {
+        -1
+    } else {
+        ((speed / BAND0).ln() / BAND.ln()).floor() as i32
+    }
+}
+
+/// RK4's stable step for every speed of band `b` of `model` (driven).
+fn band_limit(model: &InPlaneModel, b: i32) -> Result<f64, Error> {
+    let (lo, hi) = if b < 0 {
+        (0.0, BAND0)
+    } else {
+        (BAND0 * BAND.powi(b), BAND0 * BAND.powi(b + 1))
+    };
+    let mut m = model.clone();
+    let mut limit = f64::INFINITY;
+    for v in [lo, hi] {
+        m.set_motion(v, 0.0)?;
+        limit = limit.min(m.rk4_step_limit()?);
+    }
+    Ok(SAFETY * limit)
+}
 
 /// The ring and its cached stepper.
 #[derive(Debug, Clone)]
@@ -27,7 +64,10 @@ pub(crate) enum Ring {
     /// The in-plane ring, rim driven, at the speed of the last step.
     InPlane {
         model: InPlaneModel,
+        /// The limit of the band of the model's speed.
         limit: f64,
+        /// The limits of the bands met (RK4 only).
+        limits: BTreeMap<i32, f64>,
         stepper: Option<AxleInPlane>,
     },
 }
@@ -121,11 +161,21 @@ impl Ring {
     /// The in-plane ring, rim driven, at its model's speed.
     pub fn in_plane(model: InPlaneModel, integrator: Integrator) -> Result<Ring, Error> {
         let model = model.driven();
-        let limit = limit_of(integrator, || model.rk4_step_limit())?;
+        let mut limits = BTreeMap::new();
+        let limit = match integrator {
+            Integrator::Rk4 => {
+                let b = band(model.speed());
+                let l = band_limit(&model, b)?;
+                limits.insert(b, l);
+                l
+            }
+            _ => f64::INFINITY,
+        };
         AxleInPlane::new(&model, integrator, limit.min(1e-6), limit)?;
         Ok(Ring::InPlane {
             model,
             limit,
+            limits,
             stepper: None,
         })
     }
@@ -139,6 +189,7 @@ impl Physics {
         if let Ring::InPlane {
             model,
             limit,
+            limits,
             stepper,
         } = &mut self.ring
         {
@@ -150,8 +201,20 @@ impl Physics {
             }
             if d.vx.to_bits() != model.speed().to_bits() {
                 model.set_motion(d.vx, 0.0)?;
-                *limit = limit_of(integrator, || model.rk4_step_limit())?;
-                *stepper = None;
+                if let Some(s) = stepper {
+                    s.set_speed(d.vx)?;
+                }
+                if integrator == Integrator::Rk4 {
+                    let b = band(d.vx);
+                    *limit = match limits.get(&b) {
+                        Some(l) => *l,
+                        None => {
+                            let l = band_limit(model, b)?;
+                            limits.insert(b, l);
+                            l
+                        }
+                    };
+                }
             }
             if d.vx.to_bits() != belt.speed.to_bits() {
                 shift_speed(model, &mut belt.ring, d.vx - belt.speed);
@@ -199,6 +262,7 @@ impl Physics {
                 model,
                 limit,
                 stepper,
+                ..
             } => {
                 if stepper.as_ref().is_none_or(|s| s.dt() != hs) {
                     *stepper = Some(AxleInPlane::new(model, integrator, hs, *limit)?);

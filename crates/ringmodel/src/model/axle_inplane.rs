@@ -94,6 +94,13 @@ impl AxleInPlane {
         self.stepper.dt()
     }
 
+    /// The forward speed of the next steps (m/s, finite, ≥ 0;
+    /// [`InPlaneModel::set_motion`]): the caller keeps the step within the
+    /// stability limit at that speed and shifts the state ([`shift_speed`]).
+    pub fn set_speed(&mut self, speed: f64) -> Result<(), Error> {
+        self.stepper.model_mut().set_motion(speed, 0.0)
+    }
+
     /// One step: the wheel centre moving as `axle` (its vertical
     /// displacement from the static position at the start of the step and
     /// its velocity), the rim spinning at `omega` (rad/s), the road linear
