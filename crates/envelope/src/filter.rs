@@ -78,8 +78,9 @@ impl Post {
     /// dilated road is `h` (its ends are the profile's ends), exactly as
     /// [`Post::combine`] gives them: the samples away from the ends in one
     /// straight loop over slices (no per-sample end tests, vectorised), the
-    /// few near the ends by `combine`. For [`Post::Central`], `w` is `h`
-    /// itself and is not written (`w` may be empty); for [`Post::Tandem`] it
+    /// few near the ends by `combine`. For [`Post::Central`], `w` is
+    /// `h[lo..hi]`: written in the same pass when `w` has `beta`'s length, not
+    /// written when it is empty (`h` already is `w`); for [`Post::Tandem`] it
     /// has `beta`'s length.
     ///
     /// Returns whether every `w` (for [`Post::Central`]: `h[lo..hi]`) and
@@ -103,7 +104,7 @@ impl Post {
         let (a, b) = (a.clamp(lo, hi), b.clamp(lo, hi).max(a.clamp(lo, hi)));
         let edge = |i: usize, w: &mut [f64], beta: &mut [f64]| {
             let (wi, bi) = self.combine(i, last, |j| h[j]);
-            if let Post::Tandem { .. } = self {
+            if !w.is_empty() {
                 w[i - lo] = wi;
             }
             beta[i - lo] = bi;
@@ -122,9 +123,21 @@ impl Post {
                 let two_dx = 2.0 * dx;
                 let (left, right) = (&h[a - 1..b - 1], &h[a + 1..b + 1]);
                 let mid = &h[a..b];
-                for (((bo, l), r), m) in beta_mid.iter_mut().zip(left).zip(right).zip(mid) {
-                    *bo = (r - l) / two_dx;
-                    ok &= bo.is_finite() & m.is_finite();
+                if w.is_empty() {
+                    for (((bo, l), r), m) in beta_mid.iter_mut().zip(left).zip(right).zip(mid) {
+                        *bo = (r - l) / two_dx;
+                        ok &= bo.is_finite() & m.is_finite();
+                    }
+                } else {
+                    // One pass: the copy of `h` and the central difference.
+                    let w_mid = &mut w[a - lo..b - lo];
+                    for ((((wo, bo), l), r), m) in
+                        w_mid.iter_mut().zip(beta_mid).zip(left).zip(right).zip(mid)
+                    {
+                        *wo = *m;
+                        *bo = (r - l) / two_dx;
+                        ok &= bo.is_finite() & m.is_finite();
+                    }
                 }
             }
             Post::Tandem { m, f, l_s } => {
@@ -328,12 +341,14 @@ impl Envelope {
         }
         // The post-processing checks what it writes in the same pass; the
         // slow scans only run to name the first bad value.
-        let ok = match self.post {
-            Post::Central { .. } => {
+        let ok = match (&self.post, &self.kernel) {
+            // SCP: `w = z` and `beta` in one pass over `z`.
+            (Post::Central { .. }, None) => self.post.apply(z, 0, w, beta),
+            (Post::Central { .. }, Some(_)) => {
                 self.dilate_into(z, w);
                 self.post.apply(w, 0, &mut [], beta)
             }
-            Post::Tandem { .. } => {
+            (Post::Tandem { .. }, _) => {
                 let mut h = vec![0.0; z.len()];
                 self.dilate_into(z, &mut h);
                 self.post.apply(&h, 0, w, beta)

@@ -39,7 +39,10 @@
 //! maxima. Each side stops when nothing left on it can win. It evaluates a
 //! subset of the sums the brute force of [`brute`] compares, containing the
 //! largest, so it returns the same numbers bit for bit.
-//! The streaming form ([`Stream`]), and the batch filter within a kernel
+//! [`BlockStream`] streams on this batch kernel, a block of outputs at a
+//! time (a lag of up to a block plus the halo).
+//! The streaming form [`Stream`] (an output per sample pushed, as soon as its
+//! window is in), and the batch filter within a kernel
 //! width of the profile ends, use the incremental upper envelope of
 //! Felzenszwalb and Huttenlocher: concave kernels cross at most once, so the
 //! winning candidates form a stack of sites and breakpoints, amortised O(1)
@@ -74,6 +77,7 @@
 
 use serde::{Deserialize, Serialize};
 
+mod block_stream;
 mod blocks;
 pub mod brute;
 mod cam;
@@ -88,6 +92,7 @@ mod spec;
 mod stream;
 mod vector;
 
+pub use block_stream::{BlockStream, STREAM_BLOCK};
 pub use cam::{CamParams, TyreGeometry, paper_half_contact_length};
 pub use dynamic::{ContactLength, DynamicTandem};
 pub use error::Error;

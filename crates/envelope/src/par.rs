@@ -165,12 +165,20 @@ impl Envelope {
 
     /// [`Envelope::apply_span`] on checked input; whether all of `w` and
     /// `beta` is finite.
-    fn span_unchecked(&self, z: &[f64], lo: usize, w: &mut [f64], beta: &mut [f64]) -> bool {
+    pub(crate) fn span_unchecked(
+        &self,
+        z: &[f64],
+        lo: usize,
+        w: &mut [f64],
+        beta: &mut [f64],
+    ) -> bool {
+        if self.kernel.is_none() {
+            // SCP: `w` and `beta` straight from `z`, in one pass.
+            return self.post.apply(z, lo, w, beta);
+        }
         let mut h = vec![0.0; z.len()];
         self.dilate_into(z, &mut h);
-        if let crate::filter::Post::Central { .. } = self.post {
-            w.copy_from_slice(&h[lo..lo + w.len()]);
-        }
+        // (for `Post::Central`, `w` is copied from `h` in the same pass)
         self.post.apply(&h, lo, w, beta)
     }
 }
