@@ -36,13 +36,26 @@ class Report:
         self.rows.append((section, case, envsim_s, ref_name, ref_s, target))
         scale, shown = (1e3, "ms") if unit == "s" else (1.0, unit)
         print(f"  {section:9s} {case:42s} envsim {envsim_s*scale:10.2f} {shown}   {ref_name:28s} {ref_s*scale:10.2f} {shown}"
-              f"   ratio {ref_s/envsim_s:8.1f}x  {target}", flush=True)
+              f"   ratio {ref_s/envsim_s:8.2f}x  {target} {verdict(ref_s / envsim_s, target)}", flush=True)
 
     def table(self) -> str:
         lines = ["| section | case | reference | ratio (reference / envsim) | target |", "|---|---|---|---|---|"]
         for section, case, es, rn, rs, target in self.rows:
-            lines.append(f"| {section} | {case} | {rn} | {rs/es:.1f}x | {target} |")
+            lines.append(f"| {section} | {case} | {rn} | {rs/es:.2f}x | {target} {verdict(rs / es, target)} |")
         return "\n".join(lines)
+
+
+def verdict(ratio: float, target: str) -> str:
+    """PASS or FAIL for a target that starts with ``>= N`` (the ratio, reference
+    time / envsim time, at least N); nothing for the other targets."""
+    parts = target.split()
+    if len(parts) >= 2 and parts[0] == ">=":
+        try:
+            need = float(parts[1].rstrip("x"))
+        except ValueError:
+            return ""
+        return "PASS" if ratio >= need else "FAIL"
+    return ""
 
 
 def main() -> int:

@@ -93,9 +93,10 @@ def main() -> int:
     print(f"| io_floor | {fw*1e3:.0f} ms | {fc*1e3:.0f} ms | 1 | 1 | |")
     for m in models:
         w, c = med[m]
-        t = TARGETS.get(m)
+        t = TARGETS.get(m) if args.threads == "1" else None
+        verdict = ("PASS" if max(w / fw, c / fc) <= t else "FAIL") if t else ""
         print(f"| filter --model {m} | {w*1e3:.0f} ms | {c*1e3:.0f} ms | {w/fw:.2f}x | {c/fc:.2f}x | "
-              f"{'<= %.2fx' % t if t and args.threads == '1' else ''} |")
+              f"{'<= %.2fx (wall and CPU) %s' % (t, verdict) if t else ''} |")
     return 0
 
 

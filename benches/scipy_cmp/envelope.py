@@ -103,8 +103,11 @@ def run(report, quick: bool = False) -> None:
 
 
 def rust_core(z: np.ndarray, dx: float) -> dict[str, tuple[float, str]]:
-    """Seconds of the Rust core (``Envelope::apply``, best of 3) and its sum(w)
-    per model, from ``target/release/examples/timing`` on the same array."""
+    """Seconds of the Rust core (best of 3) and its sum(w), per line of
+    ``target/release/examples/timing`` on the same array: ``copy`` (two new
+    arrays from z), ``scp``/``rwf``/``dec`` (``Envelope::apply(&z)``) and
+    ``scp+copy``... (one copy of z, then ``Envelope::apply_vec``: what the
+    Python call does)."""
     import subprocess
     import tempfile
     from pathlib import Path
@@ -118,20 +121,34 @@ def rust_core(z: np.ndarray, dx: float) -> dict[str, tuple[float, str]]:
     out = {}
     for line in text.splitlines():
         parts = line.split()
-        if parts and parts[0] in ("scp", "rwf", "dec"):
+        if parts and parts[0].split("+")[0] in ("scp", "rwf", "dec", "copy"):
             ns = float(parts[parts.index("ns/sample") - 1])
             out[parts[0]] = (ns * 1e-9 * len(z), parts[-1])
     return out
 
 
+# Issue 24's targets for the core, ns per sample at 1e6 samples, dx = 1 mm.
+CORE_NS = {"scp": 3.0, "rwf": 25.0, "dec": 30.0}
+
+
 def run_boundary(report, z: np.ndarray, dx: float) -> None:
-    """The Python call against the Rust core on the same array (target: the
-    call within 1.10x of the core; it copies the input once)."""
+    """The Rust core against issue 24's targets (ns/sample; SCP within 2x of
+    the copy of the bytes it reads and writes), and the Python call against
+    the same work in Rust (one copy of z, then ``apply_vec``) on the same
+    array: target, the call within 1.10x."""
     core = rust_core(z, dx)
+    n = len(z)
+    for model in ("scp", "rwf", "dec"):
+        t = core[model][0]
+        report.row("envelope", f"core {model} Envelope::apply, {n} samples, ns/sample", t * 1e9 / n,
+                   f"target {CORE_NS[model]:g} ns/sample", CORE_NS[model],
+                   f">= 1x ({model} <= {CORE_NS[model]:g} ns/sample)", unit="ns")
+    report.row("envelope", "core scp vs a copy of the bytes it reads and writes", core["scp"][0],
+               "two new arrays from z (examples/timing)", core["copy"][0], ">= 0.5x (scp <= 2x the copy)")
     for model in ("scp", "rwf", "dec"):
         w, _ = envsim.filter(z, dx=dx, model=model)
-        t_core, sum_core = core[model]
+        t_core, sum_core = core[f"{model}+copy"]
         same = repr(float(np.sum(w))) == sum_core or repr(float(sum(w.tolist()))) == sum_core
-        t_py = timeit(lambda: envsim.filter(z, dx=dx, model=model))
+        t_py = timeit(lambda: envsim.filter(z, dx=dx, model=model), repeat=5)
         report.row("envelope", f"python filter(model={model}) vs Rust core, same z" + ("" if same else " (sums differ!)"),
-                   t_py, "Envelope::apply (examples/timing)", t_core, ">= 0.91x (call <= 1.10x core)")
+                   t_py, "copy + Envelope::apply_vec (timing)", t_core, ">= 0.91x (call <= 1.10x core)")

@@ -23,6 +23,9 @@ use crate::io::{CsvOut, ProfileReader};
 /// The size of one write of formatted rows.
 const WRITE_PIECE: usize = 1 << 16;
 
+/// Rows per block at most with one thread.
+const SERIAL_BLOCK: usize = 8192;
+
 /// One finished block: its rows as CSV text, or as numbers (`x, z, w,
 /// beta`) when one is not finite.
 enum Block {
@@ -122,12 +125,98 @@ impl Batches<'_> {
         });
         let blocks = blocks.into_iter().collect::<Result<Vec<_>>>()?;
         self.done = end;
-        // Keep the halo behind the next output.
+        self.keep_halo();
+        Ok(Some(blocks))
+    }
+}
+
+/// Buffers of the one-thread path, reused from piece to piece.
+#[derive(Default)]
+struct Scratch {
+    w: Vec<f64>,
+    beta: Vec<f64>,
+    text: Vec<u8>,
+}
+
+impl Batches<'_> {
+    /// One thread: reads (with `fill`) like [`Batches::next`], then filters,
+    /// formats and writes the batch here, in pieces of [`Batches::piece`]
+    /// outputs, formatted into [`WRITE_PIECE`] bytes of text at a time, so
+    /// that what one piece touches stays in the cache and no buffer is
+    /// allocated again; `false` at the end.
+    fn next_serial(
+        &mut self,
+        fill: impl FnOnce(&mut Vec<f64>, &mut Vec<f64>, usize) -> Result<bool>,
+        s: &mut Scratch,
+        out: &mut CsvOut,
+    ) -> Result<bool> {
+        if self.eof {
+            return Ok(false);
+        }
+        let want = self.done + self.batch + self.halo - self.base;
+        self.eof = fill(&mut self.xs, &mut self.zs, want)?;
+        let n_read = self.base + self.zs.len();
+        if self.eof && n_read < envsim::pipeline::MIN_SAMPLES {
+            return Ok(false);
+        }
+        let end = if self.eof {
+            n_read
+        } else {
+            self.done + self.batch
+        };
+        let (base, halo, piece) = (self.base, self.halo, self.piece());
+        let mut buf = ryu::Buffer::new();
+        let mut rows = 0u64;
+        for a in (self.done..end).step_by(piece) {
+            let b = (a + piece).min(end);
+            let lo = a.saturating_sub(halo).max(base);
+            let hi = (b + halo).min(n_read);
+            s.w.resize(b - a, 0.0);
+            s.beta.resize(b - a, 0.0);
+            self.env
+                .apply_span(
+                    &self.zs[lo - base..hi - base],
+                    a - lo,
+                    &mut s.w,
+                    &mut s.beta,
+                )
+                .map_err(|e| anyhow!("{}: {e}", self.name))?;
+            for (i, (&w, &beta)) in (a..b).zip(s.w.iter().zip(&s.beta)) {
+                let row = [self.xs[i - base], self.zs[i - base], w, beta];
+                if format_row(&mut s.text, &mut buf, &row).is_err() {
+                    // The rows before, then this one through the writer's
+                    // own check, which names it.
+                    out.formatted_rows(&s.text, rows)?;
+                    s.text.clear();
+                    return out.row(&row).map(|()| true);
+                }
+                rows += 1;
+                if s.text.len() >= WRITE_PIECE {
+                    out.formatted_rows(&s.text, rows)?;
+                    s.text.clear();
+                    rows = 0;
+                }
+            }
+        }
+        out.formatted_rows(&s.text, rows)?;
+        s.text.clear();
+        self.done = end;
+        self.keep_halo();
+        Ok(true)
+    }
+
+    /// Outputs filtered at once on one thread: 4096, or eight halos when
+    /// the window is wider (the halos on both sides are filtered again).
+    fn piece(&self) -> usize {
+        4096.max(8 * self.halo).min(self.block.max(1))
+    }
+
+    /// Drops the samples more than a halo behind the next output.
+    fn keep_halo(&mut self) {
         let keep_from = self.done.saturating_sub(self.halo).max(self.base);
         self.xs.drain(..keep_from - self.base);
         self.zs.drain(..keep_from - self.base);
         self.base = keep_from;
-        Ok(Some(blocks))
     }
 }
 
@@ -167,6 +256,14 @@ pub fn filter_blocks(
     // `threads` blocks per batch (the output does not depend on it), on
     // at most one worker per core: more workers than cores only spin in
     // rayon's idle loop (--threads 1024 --block 1 took 49 s for 4002 rows).
+    // One thread: blocks small enough that a block's bytes, columns and
+    // text stay in the core's cache between the reading, the filtering and
+    // the writing (about 200 kB of CSV).
+    let block = if threads == 1 {
+        block.min(SERIAL_BLOCK)
+    } else {
+        block
+    };
     let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.min(workers))
@@ -185,12 +282,22 @@ pub fn filter_blocks(
         done: 0,
         eof: false,
     };
+    let mut s = Scratch::default();
     match reader.blocks(threads, block)? {
         Some(mut rows) if threads == 1 => {
             // One thread: read, filter and write in turn.
-            while let Some(blocks) = b.next(|xs, zs, want| rows.fill(&pool, xs, zs, want))? {
-                write(&mut out, blocks)?;
-            }
+            while b.next_serial(
+                |xs, zs, want| rows.fill(&pool, xs, zs, want),
+                &mut s,
+                &mut out,
+            )? {}
+        }
+        None if threads == 1 => {
+            while b.next_serial(
+                |xs, zs, want| fill_rows(reader, xs, zs, want),
+                &mut s,
+                &mut out,
+            )? {}
         }
         Some(mut rows) => {
             // The batch before is written here while the pool reads and

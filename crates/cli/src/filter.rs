@@ -45,8 +45,9 @@ TNO cam (MF-Swift .tir, 205/60 R15):
   a = R0 (0.7308 rho/R0 + 0.6715 sqrt(rho/R0)), rho = Fz/209651.5.
 Paper cam (seed paper eqs. 8, 9, 13):
   a = -1.26e-11 Fz^2 + 2.98e-6 Fz + 0.0317, a_e = R0 - zeta a, l_s = 2 a zeta.
-The output streams with a lag of the window; memory does not grow with the
-input.";
+From standard input or a pipe the output streams: SCP a row behind the
+input, RWF and DEC at most 4096 rows plus the window behind (the batch
+filter on blocks of the stream); memory does not grow with the input.";
 
 /// Arguments of `envsim filter`.
 #[derive(Debug, clap::Args)]
@@ -63,8 +64,8 @@ pub struct FilterArgs {
     pub load: Option<f64>,
     /// Threads: N > 1 reads ahead N blocks, filters them in parallel (each with
     /// the window's halo of its neighbours) and writes them in order; the
-    /// output is byte-identical to --threads 1, which streams row by row
-    /// (RWF and DEC on a regular file: block by block, on one thread)
+    /// output is byte-identical to --threads 1, which streams (RWF and DEC a
+    /// block of 4096 rows at a time; a regular file: block by block)
     /// [default: all cores for a regular file; 1 for standard input and
     /// pipes, where rows leave as soon as they are known].
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
@@ -153,9 +154,10 @@ pub fn run(args: FilterArgs) -> Result<()> {
         None if input_is_file => std::thread::available_parallelism().map_or(1, |n| n.get()),
         None => 1,
     };
-    // A regular file with a kernel (RWF, DEC) goes in blocks even on one
-    // thread: the batch dilation costs a fraction of the stream's per sample.
-    let in_blocks = threads > 1 || (input_is_file && env.half_width() > 0);
+    // A regular file goes in blocks even on one thread: the batch dilation
+    // costs a fraction of the stream's per sample, and the block reader's
+    // splitter less than the row-by-row reader.
+    let in_blocks = threads > 1 || input_is_file;
     if in_blocks && args.plot.plot.is_none() {
         return crate::blocks::filter_blocks(&env, &mut reader, out, threads, args.block as usize);
     }
@@ -214,16 +216,20 @@ fn filter_stream(
         }
         out.row(&row)
     };
-    let mut stream = env.stream();
+    // RWF and DEC: the batch kernel on blocks of the stream, rows leave a
+    // block at a time (at most `STREAM_BLOCK` rows plus the window after
+    // they came in). SCP has no kernel: row by row, a row behind.
+    let mut stream = Rows::new(env).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
     // (x, z) of the rows whose outputs are still in the stream: O(latency).
-    let mut pending: VecDeque<(f64, f64)> = VecDeque::with_capacity(env.latency() + 2);
+    let mut pending: VecDeque<(f64, f64)> = VecDeque::with_capacity(stream.latency() + 2);
+    let mut ready = Vec::with_capacity(envsim::envelope::STREAM_BLOCK);
     while let Some(row) = reader.next_row()? {
         let z = row.v[0];
-        let r = stream
-            .push(z)
+        stream
+            .push(z, &mut ready)
             .map_err(|e| anyhow::anyhow!("{name}:{}: {e}", row.line))?;
         pending.push_back((row.x, z));
-        if let Some((w, beta)) = r {
+        for (w, beta) in ready.drain(..) {
             let (x, z) = pending.pop_front().expect("a row per output");
             emit([x, z, w, beta], &mut out)?;
         }
@@ -234,4 +240,49 @@ fn filter_stream(
         emit([x, z, w, beta], &mut out)?;
     }
     out.finish()
+}
+
+/// The stream of `filter_stream`: the incremental envelope for SCP (an
+/// output per row, one row behind), the batch kernel in blocks otherwise.
+enum Rows {
+    Each(envsim::envelope::Stream),
+    Blocks(envsim::envelope::BlockStream),
+}
+
+impl Rows {
+    fn new(env: &Envelope) -> Result<Rows, envsim::envelope::Error> {
+        Ok(if env.half_width() == 0 {
+            Rows::Each(env.stream())
+        } else {
+            Rows::Blocks(env.block_stream(envsim::envelope::STREAM_BLOCK)?)
+        })
+    }
+
+    fn latency(&self) -> usize {
+        match self {
+            Rows::Each(_) => 1,
+            Rows::Blocks(s) => s.latency(),
+        }
+    }
+
+    fn push(&mut self, z: f64, out: &mut Vec<(f64, f64)>) -> Result<(), envsim::envelope::Error> {
+        match self {
+            Rows::Each(s) => s.push_chunk(&[z], out),
+            Rows::Blocks(s) => s.push_chunk(&[z], out),
+        }
+    }
+
+    fn pushed(&self) -> usize {
+        match self {
+            Rows::Each(s) => s.pushed(),
+            Rows::Blocks(s) => s.pushed(),
+        }
+    }
+
+    fn finish(&mut self) -> Vec<(f64, f64)> {
+        match self {
+            Rows::Each(s) => s.finish(),
+            Rows::Blocks(s) => s.finish(),
+        }
+    }
 }

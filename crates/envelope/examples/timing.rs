@@ -7,6 +7,8 @@
 //! `w` (`{:?}`) to show that both computed the same numbers. `TIMING_MODELS`
 //! (e.g. `rwf,dec`) runs only those models, once each (for callgrind:
 //! `TIMING_MODELS=rwf valgrind --tool=callgrind target/release/examples/timing 100000`).
+//! Each model has two lines: `apply(&z)`, and `<model>+copy`, a copy of `z`
+//! then `apply_vec` on it, which is what the Python call does.
 use std::time::Instant;
 
 use envsim_envelope::{CamParams, Envelope, Model, R0};
@@ -74,6 +76,24 @@ fn main() {
         let ns = best / n as f64 * 1e9;
         println!(
             "{:4} W={:5} {:8.1} ns/sample ({:.1}x the copy) sum(w) {sum:?}",
+            model.name(),
+            env.half_width(),
+            ns,
+            ns / copy
+        );
+        // What the Python call does: one copy of the caller's array (the
+        // boundary rule), then `apply_vec` on it (SCP keeps it as `w`).
+        let mut best = f64::INFINITY;
+        for _ in 0..if only.is_some() { 1 } else { 3 } {
+            let t = Instant::now();
+            let out = env.apply_vec(z.to_vec()).unwrap();
+            std::hint::black_box(&out);
+            best = best.min(t.elapsed().as_secs_f64());
+            sum = out.w.iter().sum::<f64>();
+        }
+        let ns = best / n as f64 * 1e9;
+        println!(
+            "{}+copy W={:5} {:8.1} ns/sample ({:.1}x the copy) sum(w) {sum:?}",
             model.name(),
             env.half_width(),
             ns,

@@ -168,14 +168,20 @@ impl Parse<'_> {
     /// The rows of `bytes` (starting at line `line0`, its lone `\r` made
     /// `\n`), checked as the serial reader checks them; the spacing of the
     /// first row is checked by the caller.
-    fn block(&self, bytes: &[u8], line0: u64) -> Parsed {
+    /// The columns go to `cols` (cleared first: buffers of an earlier block).
+    fn block(&self, bytes: &[u8], line0: u64, cols: (Vec<f64>, Vec<f64>)) -> Parsed {
         // The serial reader's record splitter (`io::records`): the same
         // records and lines as the csv reader (a block holds no quote).
         let mut rdr = Records::new(Track::new(bytes, BLOCK_BUF), self.ctx.delimiter, BLOCK_BUF);
         let cap = bytes.len() / 16;
+        let (mut xs, mut zs) = cols;
+        xs.clear();
+        zs.clear();
+        xs.reserve(cap);
+        zs.reserve(cap);
         let mut p = Parsed {
-            xs: Vec::with_capacity(cap),
-            zs: Vec::with_capacity(cap),
+            xs,
+            zs,
             first: None,
             last: None,
             err: None,
@@ -248,6 +254,10 @@ pub struct BlockRows {
     serial: Option<Serial>,
     bar: ProgressBar,
     done: bool,
+    /// Buffers of parsed blocks, used again for the next ones (a buffer
+    /// allocated per block faults its pages in every time).
+    spare_bytes: Vec<Vec<u8>>,
+    spare_cols: Vec<(Vec<f64>, Vec<f64>)>,
 }
 
 impl BlockRows {
@@ -288,6 +298,8 @@ impl BlockRows {
             serial: None,
             bar: resume.bar,
             done: false,
+            spare_bytes: Vec::new(),
+            spare_cols: Vec::new(),
         })
     }
 
@@ -312,7 +324,10 @@ impl BlockRows {
                 match cut {
                     Some(0) => return Next::End,
                     Some(c) => {
-                        let mut rest = Vec::with_capacity(self.target + 2 * CHUNK as usize);
+                        let mut rest = self.spare_bytes.pop().unwrap_or_else(|| {
+                            Vec::with_capacity(self.target + 2 * CHUNK as usize)
+                        });
+                        rest.clear();
                         rest.extend_from_slice(&self.buf[c..]);
                         self.buf.truncate(c);
                         return Next::Block(std::mem::replace(&mut self.buf, rest));
@@ -396,12 +411,24 @@ impl BlockRows {
                 spec: &self.spec,
                 spacing: self.spacing,
             };
-            let parsed: Vec<Parsed> = pool.install(|| {
-                blocks
-                    .par_iter()
-                    .map(|(b, line0)| parse.block(b, *line0))
+            let jobs: Vec<_> = blocks
+                .iter()
+                .map(|(b, line0)| (b, *line0, self.spare_cols.pop().unwrap_or_default()))
+                .collect();
+            // One block is parsed here: on the pool it would be parsed on
+            // another core, away from the caches that then read it.
+            let parsed: Vec<Parsed> = if jobs.len() == 1 {
+                jobs.into_iter()
+                    .map(|(b, line0, cols)| parse.block(b, line0, cols))
                     .collect()
-            });
+            } else {
+                pool.install(|| {
+                    jobs.into_par_iter()
+                        .map(|(b, line0, cols)| parse.block(b, line0, cols))
+                        .collect()
+                })
+            };
+            self.spare_bytes.extend(blocks.into_iter().map(|(b, _)| b));
             for p in parsed {
                 if let Some(first) = &p.first {
                     let x_name = self.spec.x_name();
@@ -415,6 +442,7 @@ impl BlockRows {
                 if let Some(e) = p.err {
                     return Err(e);
                 }
+                self.spare_cols.push((p.xs, p.zs));
             }
             if let Some(raw) = &self.raw {
                 self.bar.set_position(raw.pos);
