@@ -303,9 +303,12 @@ impl Envelope {
         if self.kernel.is_some() {
             return self.apply(&z);
         }
-        check_input(&z)?;
+        check_len(&z)?;
         let mut beta = vec![0.0; z.len()];
+        // The pass checks every `z` (it is `w`) as it goes: the scan for
+        // the first non-finite height only runs when one is there.
         if !self.post.apply(&z, 0, &mut [], &mut beta) {
+            check_input(&z)?;
             crate::error::check_output("w", &z)?;
             crate::error::check_output("beta", &beta)?;
         }
@@ -324,7 +327,14 @@ impl Envelope {
     /// # Ok::<(), envsim_envelope::Error>(())
     /// ```
     pub fn apply_into(&self, z: &[f64], w: &mut [f64], beta: &mut [f64]) -> Result<(), Error> {
-        check_input(z)?;
+        // SCP checks the heights in its one pass (each is a `w`); the
+        // kernels need them finite first (a NaN can lose in a maximum).
+        let scp = self.kernel.is_none();
+        if scp {
+            check_len(z)?;
+        } else {
+            check_input(z)?;
+        }
         if w.len() != z.len() {
             return Err(Error::LengthMismatch {
                 what: "w",
@@ -355,6 +365,9 @@ impl Envelope {
             }
         };
         if !ok {
+            if scp {
+                check_input(z)?;
+            }
             crate::error::check_output("w", w)?;
             crate::error::check_output("beta", beta)?;
         }
@@ -380,13 +393,19 @@ impl Envelope {
     }
 }
 
-pub(crate) fn check_input(z: &[f64]) -> Result<(), Error> {
+/// At least 2 samples ([`Error::TooShort`]).
+fn check_len(z: &[f64]) -> Result<(), Error> {
     if z.len() < 2 {
         return Err(Error::TooShort {
             len: z.len(),
             min: 2,
         });
     }
+    Ok(())
+}
+
+pub(crate) fn check_input(z: &[f64]) -> Result<(), Error> {
+    check_len(z)?;
     if let Some((index, &value)) = z.iter().enumerate().find(|(_, v)| !v.is_finite()) {
         return Err(Error::NonFinite { index, value });
     }

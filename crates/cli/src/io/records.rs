@@ -35,8 +35,9 @@ pub(crate) struct Records<R> {
     eof: bool,
     started: bool,
     delimiter: u8,
-    /// For records with quotes.
-    core: csv_core::Reader,
+    /// For records with quotes: built at the first one (building it costs
+    /// as much as splitting a thousand plain records).
+    core: Option<csv_core::Reader>,
     out: Vec<u8>,
     ends: Vec<usize>,
     /// How many bytes one refill asks the source for.
@@ -47,14 +48,6 @@ impl<R: Read> Records<R> {
     /// The records of `src` with fields separated by `delimiter`, read
     /// `capacity` bytes at a time.
     pub(crate) fn new(src: Track<R>, delimiter: u8, capacity: usize) -> Records<R> {
-        let mut core = csv_core::ReaderBuilder::new()
-            .delimiter(delimiter)
-            .comment(Some(b'#'))
-            .build();
-        // One record read first, so that it strips no byte order mark from
-        // a record in the middle of the input (it does on its first read;
-        // the one at the start is skipped here).
-        let _ = core.read_record(b"-\n", &mut [0; 4], &mut [0; 4]);
         Records {
             src,
             buf: Vec::new(),
@@ -66,7 +59,7 @@ impl<R: Read> Records<R> {
             eof: false,
             started: false,
             delimiter,
-            core,
+            core: None,
             out: vec![0; 256],
             ends: vec![0; 16],
             cap: capacity.max(1),
@@ -218,13 +211,31 @@ impl<R: Read> Records<R> {
 
     /// The record at `at` (which holds a quote) by `csv_core`, to its end.
     fn quoted(&mut self, rec: &mut ByteRecord) -> io::Result<()> {
+        let delimiter = self.delimiter;
+        let mut core = self.core.take().unwrap_or_else(|| {
+            let mut core = csv_core::ReaderBuilder::new()
+                .delimiter(delimiter)
+                .comment(Some(b'#'))
+                .build();
+            // One record read first, so that it strips no byte order mark
+            // from a record in the middle of the input (it does on its first
+            // read; the one at the start is skipped by `Records`).
+            let _ = core.read_record(b"-\n", &mut [0; 4], &mut [0; 4]);
+            core
+        });
+        let r = self.quoted_with(&mut core, rec);
+        self.core = Some(core);
+        r
+    }
+
+    /// [`Records::quoted`] with its `csv_core` reader.
+    fn quoted_with(&mut self, core: &mut csv_core::Reader, rec: &mut ByteRecord) -> io::Result<()> {
         use csv_core::ReadRecordResult as R;
         let (mut nout, mut nend) = (0, 0);
         loop {
             let input = &self.buf[self.at..self.end];
             let (res, i, o, e) =
-                self.core
-                    .read_record(input, &mut self.out[nout..], &mut self.ends[nend..]);
+                core.read_record(input, &mut self.out[nout..], &mut self.ends[nend..]);
             self.line += memchr::memchr_iter(b'\n', &input[..i]).count() as u64;
             self.at += i;
             nout += o;
