@@ -2,19 +2,29 @@
 //! on 10^7 samples at 1 kHz (the signal of benches/comfort_scipy.py).
 //!
 //! `cargo run --release -p envsim-comfort --example comfort_speed [-- N [once]]`
-//! (`once`: one `comfort` call and nothing else, for
+//! Times are on-CPU (the best of five), so other jobs on the machine count
+//! less than in wall time. (`once`: one `comfort` call and nothing else, for
 //! `valgrind --tool=callgrind`: instructions per sample).
 
 use envsim_comfort::{Comfort, Filter, Metrics, Weighting};
 use std::time::Instant;
 
+/// Time this thread has been on a CPU, s (Linux: `/proc/thread-self/schedstat`),
+/// so that other jobs on a shared machine count less; wall time elsewhere.
+fn on_cpu() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    Some(s.split_whitespace().next()?.parse::<f64>().ok()? * 1e-9)
+}
+
+/// The best of five runs of `f`, s (on-CPU time where the OS tells it).
 fn best<T>(mut f: impl FnMut() -> T) -> (f64, T) {
     let mut out = None;
     let mut t = f64::INFINITY;
     for _ in 0..5 {
-        let s = Instant::now();
+        let (s, c) = (Instant::now(), on_cpu());
         let r = f();
-        t = t.min(s.elapsed().as_secs_f64());
+        let wall = s.elapsed().as_secs_f64();
+        t = t.min(on_cpu().zip(c).map_or(wall, |(b, a)| b - a));
         out = Some(r);
     }
     (t, out.unwrap_or_else(|| unreachable!()))

@@ -147,12 +147,13 @@ impl Filter {
         for chunk in x.chunks_mut(CHUNK) {
             let input = &mut buf[..chunk.len()];
             input.copy_from_slice(chunk);
-            let mut out = chunk.iter_mut();
-            pipe::run(&mut lanes, input, |[y]| {
+            let left = pipe::run(&mut lanes, input, chunk.iter_mut(), |mut out, [y]| {
                 if let Some(o) = out.next() {
                     *o = y;
                 }
+                out
             });
+            debug_assert_eq!(left.len(), 0);
         }
         self.store(&lanes[0]);
     }

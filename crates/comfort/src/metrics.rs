@@ -57,19 +57,49 @@ impl Acc {
         let a2 = a * a;
         self.sum2 += a2;
         self.sum4 += a2 * a2;
-        self.peak = self.peak.max(a.abs());
+        self.peak = larger(self.peak, a.abs());
         self.win_sum += a2 - window[self.pos];
         window[self.pos] = a2;
         self.pos += 1;
         if self.pos == window.len() {
             // Re-sum once per window: the running sum never drifts.
             self.pos = 0;
-            self.win_sum = window.iter().sum();
+            self.win_sum = sum(window);
         }
-        self.max_win_sum = self.max_win_sum.max(self.win_sum);
+        self.max_win_sum = larger(self.max_win_sum, self.win_sum);
         self.exp_state = self.exp_decay * self.exp_state + self.exp_gain * a2;
-        self.mtvv_exponential = self.mtvv_exponential.max(self.exp_state);
+        self.mtvv_exponential = larger(self.mtvv_exponential, self.exp_state);
     }
+}
+
+/// `v` if it is larger than `m`, else `m`: the running maximum in one
+/// instruction (`f64::max` also orders NaN, which takes three; a maximum
+/// here starts at 0 and only ever takes a value that compared larger, so it
+/// is never NaN and the two agree).
+#[inline(always)]
+fn larger(m: f64, v: f64) -> f64 {
+    if v > m { v } else { m }
+}
+
+/// Lanes of [`sum`].
+const SUM_LANES: usize = 8;
+
+/// `Σ v` in [`SUM_LANES`] interleaved partial sums (lane `i mod 8`, then the
+/// lanes pairwise): a vector loop, not a chain of one addition per value,
+/// and no less accurate. A function of the values alone, so every chunking
+/// of a stream gives the same number.
+fn sum(v: &[f64]) -> f64 {
+    let mut lanes = [0.0; SUM_LANES];
+    let mut chunks = v.chunks_exact(SUM_LANES);
+    for c in &mut chunks {
+        lanes.iter_mut().zip(c).for_each(|(s, x)| *s += x);
+    }
+    lanes
+        .iter_mut()
+        .zip(chunks.remainder())
+        .for_each(|(s, x)| *s += x);
+    let [a, b, c, d, e, f, g, h] = lanes;
+    ((a + b) + (c + d)) + ((e + f) + (g + h))
 }
 
 impl Metrics {
@@ -450,12 +480,11 @@ impl Comfort {
             // One pass: both weightings as one pipeline, the metrics on its outputs.
             let mut lanes = [w, f];
             let (acc, window) = self.metrics.parts(x.len());
-            let (mut a, mut sickness) = (*acc, self.sickness_sum);
-            pipe::run(&mut lanes, x, |[w, f]| {
+            let start = (*acc, self.sickness_sum);
+            (*acc, self.sickness_sum) = pipe::run(&mut lanes, x, start, |(mut a, s), [w, f]| {
                 a.add(w, window);
-                sickness += f * f;
+                (a, s + f * f)
             });
-            (*acc, self.sickness_sum) = (a, sickness);
             self.filter.store(&lanes[0]);
             self.sickness.store(&lanes[1]);
             return Ok(());
@@ -515,13 +544,25 @@ impl Comfort {
 
 /// An error naming the first non-finite sample of `x` (`offset` = index of `x[0]`).
 pub fn check_finite(x: &[f64], offset: u64) -> Result<()> {
-    match x.iter().position(|v| !v.is_finite()) {
-        Some(i) => Err(Error::NonFinite {
-            index: offset + i as u64,
-            value: x[i],
-        }),
-        None => Ok(()),
-    }
+    // Blocks without a branch per sample (a vector loop: the largest
+    // magnitude as bits; inf and NaN are the bit patterns from inf's up),
+    // then the first bad sample of the first bad block.
+    const ABS: u64 = !(1 << 63);
+    const BLOCK: usize = 256;
+    let inf = f64::INFINITY.to_bits();
+    let bad = |c: &[f64]| c.iter().fold(0, |m: u64, v| m.max(v.to_bits() & ABS)) >= inf;
+    let Some(b) = x.chunks(BLOCK).position(bad) else {
+        return Ok(());
+    };
+    let i = b * BLOCK
+        + x[b * BLOCK..]
+            .iter()
+            .position(|v| !v.is_finite())
+            .unwrap_or(0);
+    Err(Error::NonFinite {
+        index: offset + i as u64,
+        value: x[i],
+    })
 }
 
 /// The metrics of a whole record: [`Comfort`] in one call.

@@ -77,19 +77,24 @@ impl Lanes {
 }
 
 /// Runs `x` through the `P` filters of `lanes` (each from its own state,
-/// which it leaves updated), handing `sink` the `P` outputs of each sample in
-/// sample order.
-pub(crate) fn run<const P: usize>(
+/// which it leaves updated), folding the `P` outputs of each sample, in
+/// sample order, into `acc` by `sink` (`acc = sink(acc, outputs)`); returns
+/// the final `acc`. The accumulator is passed by value so that the kernels
+/// keep it in registers (a closure's captured `&mut` state is reloaded and
+/// stored at every sample, and the store-to-load latency then joins every
+/// running sum's chain).
+pub(crate) fn run<const P: usize, S>(
     lanes: &mut [Lanes; P],
     x: &[f64],
-    mut sink: impl FnMut([f64; P]),
-) {
+    mut acc: S,
+    mut sink: impl FnMut(S, [f64; P]) -> S,
+) -> S {
     let n = x.len();
     if n < DEPTH {
         for &v in x {
-            sink(std::array::from_fn(|p| lanes[p].step(v)));
+            acc = sink(acc, std::array::from_fn(|p| lanes[p].step(v)));
         }
-        return;
+        return acc;
     }
     // Fill: steps 0..DEPTH-1 on a copy of the first samples. After it,
     // head[i] has been through the sections before DEPTH-1-i.
@@ -107,7 +112,7 @@ pub(crate) fn run<const P: usize>(
             y[m] = head[DEPTH - 2 - m];
         }
     }
-    steady(lanes, &mut y, &x[DEPTH - 1..], &mut sink);
+    acc = steady(lanes, &mut y, &x[DEPTH - 1..], acc, &mut sink);
     // Drain: y[m] is section m's output for sample n-1-m; tail[i] is sample
     // n-DEPTH+1+i.
     let mut tail = [[0.0; DEPTH]; P];
@@ -122,35 +127,95 @@ pub(crate) fn run<const P: usize>(
             }
         }
     }
-    (0..DEPTH - 1).for_each(|i| sink(std::array::from_fn(|p| tail[p][i])));
+    (0..DEPTH - 1).fold(acc, |acc, i| sink(acc, std::array::from_fn(|p| tail[p][i])))
+}
+
+/// A realisation of [`steady`]: every one computes the same numbers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Kernel {
+    /// Plain scalar code.
+    Portable,
+    /// Four sections to a 256-bit vector (x86-64 with AVX).
+    Avx,
+    /// Eight sections to a 512-bit vector (x86-64 with AVX-512F).
+    Avx512,
+}
+
+impl Kernel {
+    /// Every kernel, the fastest last.
+    #[cfg(test)]
+    pub(crate) const ALL: [Kernel; 3] = [Kernel::Portable, Kernel::Avx, Kernel::Avx512];
+
+    /// Whether this CPU runs the kernel.
+    pub(crate) fn available(self) -> bool {
+        match self {
+            Kernel::Portable => true,
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx => std::arch::is_x86_feature_detected!("avx"),
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx512 => std::arch::is_x86_feature_detected!("avx512f"),
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => false,
+        }
+    }
+
+    /// The fastest kernel this CPU runs.
+    fn best() -> Self {
+        [Kernel::Avx512, Kernel::Avx]
+            .into_iter()
+            .find(|k| k.available())
+            .unwrap_or(Kernel::Portable)
+    }
 }
 
 /// The steady steps: one per sample of `x`, every section busy. `y` holds
 /// each section's last output (in, and out).
-#[allow(unsafe_code)]
-fn steady<const P: usize>(
+fn steady<const P: usize, S>(
     lanes: &mut [Lanes; P],
     y: &mut [[f64; DEPTH]; P],
     x: &[f64],
-    sink: &mut impl FnMut([f64; P]),
-) {
+    acc: S,
+    sink: &mut impl FnMut(S, [f64; P]) -> S,
+) -> S {
+    steady_on(Kernel::best(), lanes, y, x, acc, sink)
+}
+
+/// [`steady`] by `kernel` (the portable one if this CPU lacks it).
+#[allow(unsafe_code)]
+pub(crate) fn steady_on<const P: usize, S>(
+    kernel: Kernel,
+    lanes: &mut [Lanes; P],
+    y: &mut [[f64; DEPTH]; P],
+    x: &[f64],
+    acc: S,
+    sink: &mut impl FnMut(S, [f64; P]) -> S,
+) -> S {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx") {
-        // SAFETY: the CPU has AVX (checked on the line above), the one
-        // requirement of a `#[target_feature(enable = "avx")]` function.
-        unsafe { avx::steady(lanes, y, x, sink) };
-        return;
+    match kernel {
+        Kernel::Avx512 if kernel.available() => {
+            // SAFETY: the CPU has AVX-512F (`available` on the line above),
+            // the one requirement of a `#[target_feature(enable = "avx512f")]`
+            // function.
+            return unsafe { avx512::steady(lanes, y, x, acc, sink) };
+        }
+        Kernel::Avx if kernel.available() => {
+            // SAFETY: the CPU has AVX (`available` on the line above), the one
+            // requirement of a `#[target_feature(enable = "avx")]` function.
+            return unsafe { avx::steady(lanes, y, x, acc, sink) };
+        }
+        _ => {}
     }
-    portable(lanes, y, x, sink);
+    portable(lanes, y, x, acc, sink)
 }
 
 /// [`steady`] in plain scalar code (also the reference of the vector kernel).
-pub(crate) fn portable<const P: usize>(
+pub(crate) fn portable<const P: usize, S>(
     lanes: &mut [Lanes; P],
     y: &mut [[f64; DEPTH]; P],
     x: &[f64],
-    sink: &mut impl FnMut([f64; P]),
-) {
+    mut acc: S,
+    sink: &mut impl FnMut(S, [f64; P]) -> S,
+) -> S {
     for &v in x {
         let out = std::array::from_fn(|p| {
             let (l, y) = (&mut lanes[p], &mut y[p]);
@@ -163,8 +228,9 @@ pub(crate) fn portable<const P: usize>(
             }
             y[DEPTH - 1]
         });
-        sink(out);
+        acc = sink(acc, out);
     }
+    acc
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -174,7 +240,7 @@ mod avx {
 
     /// Lanes 0..4 of a vector.
     #[target_feature(enable = "avx")]
-    fn split(v: __m256d) -> [f64; WIDTH] {
+    pub(super) fn split(v: __m256d) -> [f64; WIDTH] {
         let lo = _mm256_castpd256_pd128(v);
         let hi = _mm256_extractf128_pd::<1>(v);
         [
@@ -201,12 +267,13 @@ mod avx {
 
     /// [`super::portable`] four sections to a vector.
     #[target_feature(enable = "avx")]
-    pub(super) fn steady<const P: usize>(
+    pub(super) fn steady<const P: usize, S>(
         lanes: &mut [Lanes; P],
         y: &mut [[f64; DEPTH]; P],
         x: &[f64],
-        sink: &mut impl FnMut([f64; P]),
-    ) {
+        mut acc: S,
+        sink: &mut impl FnMut(S, [f64; P]) -> S,
+    ) -> S {
         let zero = _mm256_setzero_pd();
         let (mut b0, mut b1, mut b2) = (
             [[zero; GROUPS]; P],
@@ -252,7 +319,7 @@ mod avx {
                 }
                 out[p] = split(yv[p][GROUPS - 1])[WIDTH - 1];
             }
-            sink(out);
+            acc = sink(acc, out);
         }
         for p in 0..P {
             for g in 0..GROUPS {
@@ -263,6 +330,85 @@ mod avx {
                 }
             }
         }
+        acc
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx512 {
+    use super::{DEPTH, Lanes};
+    use std::arch::x86_64::*;
+
+    /// Lanes 0..8 of a vector.
+    #[target_feature(enable = "avx512f")]
+    fn split(v: __m512d) -> [f64; DEPTH] {
+        let (lo, hi) = (
+            _mm512_extractf64x4_pd::<0>(v),
+            _mm512_extractf64x4_pd::<1>(v),
+        );
+        let (a, b) = (super::avx::split(lo), super::avx::split(hi));
+        std::array::from_fn(|l| if l < 4 { a[l] } else { b[l - 4] })
+    }
+
+    /// A vector of `f(lane)` for lanes 0..8.
+    #[target_feature(enable = "avx512f")]
+    fn vector(f: impl Fn(usize) -> f64) -> __m512d {
+        _mm512_set_pd(f(7), f(6), f(5), f(4), f(3), f(2), f(1), f(0))
+    }
+
+    /// [`super::portable`] with all eight sections of a filter in one
+    /// 512-bit vector: per step and filter one lane rotation (`valignq`:
+    /// each section takes the previous output of the one before, the first
+    /// takes the sample), five multiplications and four additions, the same
+    /// operations in the same order as [`super::section`].
+    #[target_feature(enable = "avx512f")]
+    pub(super) fn steady<const P: usize, S>(
+        lanes: &mut [Lanes; P],
+        y: &mut [[f64; DEPTH]; P],
+        x: &[f64],
+        mut acc: S,
+        sink: &mut impl FnMut(S, [f64; P]) -> S,
+    ) -> S {
+        let c = |p: usize, f: fn(&crate::design::Section) -> f64| {
+            vector(|l| f(&lanes[p].c[l]))
+        };
+        let b0: [__m512d; P] = std::array::from_fn(|p| c(p, |s| s.b[0]));
+        let b1: [__m512d; P] = std::array::from_fn(|p| c(p, |s| s.b[1]));
+        let b2: [__m512d; P] = std::array::from_fn(|p| c(p, |s| s.b[2]));
+        let a1: [__m512d; P] = std::array::from_fn(|p| c(p, |s| s.a[1]));
+        let a2: [__m512d; P] = std::array::from_fn(|p| c(p, |s| s.a[2]));
+        let mut s0: [__m512d; P] = std::array::from_fn(|p| vector(|l| lanes[p].z[l][0]));
+        let mut s1: [__m512d; P] = std::array::from_fn(|p| vector(|l| lanes[p].z[l][1]));
+        let mut yv: [__m512d; P] = std::array::from_fn(|p| vector(|l| y[p][l]));
+        let last = _mm512_set1_epi64(DEPTH as i64 - 1);
+        for &v in x {
+            let xv = _mm512_castpd_si512(_mm512_set1_pd(v));
+            let mut out = [0.0; P];
+            for p in 0..P {
+                // [v, y0, .., y6]: lane 0 from the sample, lane l from lane l-1.
+                let u = _mm512_castsi512_pd(_mm512_alignr_epi64::<7>(
+                    _mm512_castpd_si512(yv[p]),
+                    xv,
+                ));
+                let yn = _mm512_add_pd(_mm512_mul_pd(b0[p], u), s0[p]);
+                s0[p] = _mm512_add_pd(
+                    _mm512_sub_pd(_mm512_mul_pd(b1[p], u), _mm512_mul_pd(a1[p], yn)),
+                    s1[p],
+                );
+                s1[p] = _mm512_sub_pd(_mm512_mul_pd(b2[p], u), _mm512_mul_pd(a2[p], yn));
+                yv[p] = yn;
+                out[p] = _mm512_cvtsd_f64(_mm512_permutexvar_pd(last, yn));
+            }
+            acc = sink(acc, out);
+        }
+        for p in 0..P {
+            let (z0, z1) = (split(s0[p]), split(s1[p]));
+            for l in 0..DEPTH {
+                lanes[p].z[l] = [z0[l], z1[l]];
+            }
+            y[p] = split(yv[p]);
+        }
+        acc
     }
 }
 
@@ -288,9 +434,10 @@ mod tests {
                 let mut lanes = [f0.lanes().unwrap(); 2];
                 let mut got = Vec::new();
                 for part in x.chunks(chunk) {
-                    run(&mut lanes, part, |[a, b]| {
+                    got = run(&mut lanes, part, got, |mut got, [a, b]| {
                         assert_eq!(a.to_bits(), b.to_bits());
                         got.push(a);
+                        got
                     });
                 }
                 let bits = |v: &[f64]| v.iter().map(|y| y.to_bits()).collect::<Vec<_>>();
@@ -309,21 +456,30 @@ mod tests {
     }
 
     #[test]
-    fn the_dispatched_kernel_equals_the_portable_one() {
+    fn every_kernel_equals_the_portable_one() {
         let x = signal(500);
         let w = Filter::new(Weighting::Wk, 1000.0).unwrap().lanes().unwrap();
         let f = Filter::new(Weighting::Wf, 1000.0).unwrap().lanes().unwrap();
         let y0: [[f64; DEPTH]; 2] =
             std::array::from_fn(|p| std::array::from_fn(|m| (p * DEPTH + m) as f64 * 0.1));
-        let (mut a, mut b) = ([w, f], [w, f]);
-        let (mut ya, mut yb) = (y0, y0);
-        let (mut out_a, mut out_b) = (Vec::new(), Vec::new());
-        steady(&mut a, &mut ya, &x, &mut |o| out_a.push(o));
-        portable(&mut b, &mut yb, &x, &mut |o| out_b.push(o));
-        assert_eq!(out_a, out_b);
-        assert_eq!(ya, yb);
-        for p in 0..2 {
-            assert_eq!(a[p].z, b[p].z);
+        let push = &mut |mut v: Vec<[f64; 2]>, o| {
+            v.push(o);
+            v
+        };
+        let mut b = [w, f];
+        let mut yb = y0;
+        let out_b = portable(&mut b, &mut yb, &x, Vec::new(), push);
+        for k in Kernel::ALL {
+            // (a kernel this CPU lacks runs as the portable one)
+            eprintln!("{k:?}: {}", if k.available() { "run" } else { "not on this CPU" });
+            let mut a = [w, f];
+            let mut ya = y0;
+            let out_a = steady_on(k, &mut a, &mut ya, &x, Vec::new(), push);
+            assert_eq!(out_a, out_b, "{k:?}");
+            assert_eq!(ya, yb, "{k:?}");
+            for p in 0..2 {
+                assert_eq!(a[p].z, b[p].z, "{k:?}");
+            }
         }
     }
 }

@@ -1,8 +1,8 @@
 //! Metrics against analytic results and brute force; streaming against whole arrays.
 
 use envsim_comfort::{
-    Comfort, Error, Exposure, Filter, Metrics, SEAT_FACTORS, Weighting, comfort, comfort_reaction,
-    daily_exposure, vector_sum, weight,
+    Comfort, Error, Exposure, Filter, Metrics, SEAT_FACTORS, Weighting, check_finite, comfort,
+    comfort_reaction, daily_exposure, vector_sum, weight,
 };
 use proptest::prelude::*;
 use std::f64::consts::PI;
@@ -208,6 +208,34 @@ fn bad_input_is_an_error_naming_it() {
         weight(&[1.0, f64::NAN], 256.0, Weighting::Wd),
         Err(Error::NonFinite { index: 1, .. })
     ));
+}
+
+#[test]
+fn the_first_non_finite_sample_is_named_wherever_it_is() {
+    // The check runs in blocks: bad samples at and around block edges, two
+    // in one block, and the extreme finite values (which must pass).
+    let n = 1000;
+    let mut ok: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+    ok[7] = f64::MAX;
+    ok[300] = -f64::MAX;
+    ok[400] = f64::MIN_POSITIVE / 4.0;
+    ok[401] = -0.0;
+    assert_eq!(check_finite(&ok, 0), Ok(()));
+    for bad in [f64::NAN, -f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for i in [0, 1, 254, 255, 256, 257, 511, 512, 700, n - 1] {
+            let mut x = ok.clone();
+            x[i] = bad;
+            if i + 3 < n {
+                x[i + 3] = f64::NAN;
+            }
+            let e = check_finite(&x, 40).unwrap_err();
+            assert!(
+                matches!(e, Error::NonFinite { index, value }
+                    if index == 40 + i as u64 && value.to_bits() == bad.to_bits()),
+                "{bad:?} at {i}: {e:?}"
+            );
+        }
+    }
 }
 
 #[test]

@@ -9,6 +9,10 @@ use pyo3::types::{PyComplex, PyDict};
 
 use crate::array::{compute, floats, floats_nd};
 use crate::error::bad_input;
+use std::panic::AssertUnwindSafe;
+
+/// Samples per step of `comfort` (half a MiB: the step stays in L2).
+const STEP: usize = 1 << 16;
 
 /// An error of the comfort metrics, raised as `EnvsimError`.
 fn err(e: cf::Error) -> PyErr {
@@ -130,9 +134,24 @@ fn comfort<'py>(
     tau: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let w = parse(weighting)?;
-    let v = floats(x, "x")?.into_vec();
-    let size = v.len();
-    let r = compute(py, size, move || cf::comfort(&v, fs, w, tau))?.map_err(err)?;
+    let x = floats(x, "x")?;
+    let x = x.as_slice();
+    let mut c = cf::Comfort::new(w, fs, tau).map_err(err)?;
+    // The stream in steps: each copied (GIL held) into a buffer that stays in
+    // cache, then weighted with the GIL released; signals are checked between
+    // steps. No copy of the whole array (its page faults cost as much as the
+    // weighting), and another thread writing the array cannot reach a step.
+    let mut buf = vec![0.0; STEP.min(x.len())];
+    for part in x.chunks(STEP) {
+        let buf = &mut buf[..part.len()];
+        buf.copy_from_slice(part);
+        let (c, buf) = (&mut c, &*buf);
+        py.detach(|| std::panic::catch_unwind(AssertUnwindSafe(|| c.push(buf))))
+            .map_err(|_| bad_input("internal error: the computation failed"))?
+            .map_err(err)?;
+        py.check_signals()?;
+    }
+    let r = c.finish().map_err(err)?;
     let d = PyDict::new(py);
     for (k, v) in r.fields() {
         match v {
