@@ -105,6 +105,9 @@ pub struct WeightArgs {
     pub plot: PlotArg,
 }
 
+/// Rows per block of the library calls (the memory stays `O(BLOCK)`).
+const BLOCK: usize = 4096;
+
 /// A column being read, with its sampling rate.
 struct Signal {
     reader: Reader,
@@ -137,6 +140,19 @@ impl Signal {
             reader: Reader::Timed(Box::new(r)),
             fs,
         })
+    }
+
+    /// Reads the next [`BLOCK`] values (fewer at the end) into `x`; after a
+    /// read error `x` holds the values before it.
+    fn fill(&mut self, x: &mut Vec<f64>) -> Result<()> {
+        x.clear();
+        while x.len() < BLOCK {
+            match self.next()? {
+                Some(v) => x.push(v),
+                None => break,
+            }
+        }
+        Ok(())
     }
 
     /// The next value; `Ok(None)` at the end.
@@ -234,14 +250,9 @@ pub fn run_comfort(args: ComfortArgs) -> Result<()> {
         filled: 0,
     });
     let (fs, mut i) = (sig.fs, 0u64);
-    let mut chunk = Vec::with_capacity(4096);
+    let mut chunk = Vec::with_capacity(BLOCK);
     loop {
-        chunk.clear();
-        while chunk.len() < 4096
-            && let Some(v) = sig.next()?
-        {
-            chunk.push(v);
-        }
+        sig.fill(&mut chunk)?;
         if chunk.is_empty() {
             break;
         }
@@ -343,17 +354,38 @@ pub fn run_weight(args: WeightArgs) -> Result<()> {
         &[&args.signal.input],
         &["t", &column],
     )?;
+    // Blocks of rows through the pipeline (the per-sample numbers bit for
+    // bit); a block that ends in a bad row or a read error is written up to
+    // it first, so the output is the per-row output whatever happens.
     let mut i = 0u64;
-    while let Some(v) = sig.next()? {
-        envsim::comfort::check_finite(&[v], i).with_context(|| name.clone())?;
-        let y = envsim::comfort::finite_output("the weighted signal", f.step(v))
-            .with_context(|| format!("{name}: row {}", i + 1))?;
-        if let Some((a, b)) = spectra.as_mut() {
-            a.push(v)?;
-            b.push(y)?;
+    let (mut x, mut y) = (Vec::with_capacity(BLOCK), Vec::with_capacity(BLOCK));
+    loop {
+        let read = sig.fill(&mut x);
+        let bad = envsim::comfort::check_finite(&x, i).err();
+        let good = match &bad {
+            Some(envsim::comfort::Error::NonFinite { index, .. }) => (index - i) as usize,
+            _ => x.len(),
+        };
+        y.clear();
+        y.extend_from_slice(&x[..good]);
+        f.apply_in_place(&mut y);
+        for (&v, &w) in x.iter().zip(&y) {
+            let w = envsim::comfort::finite_output("the weighted signal", w)
+                .with_context(|| format!("{name}: row {}", i + 1))?;
+            if let Some((a, b)) = spectra.as_mut() {
+                a.push(v)?;
+                b.push(w)?;
+            }
+            out.row(&[i as f64 / fs, w])?;
+            i += 1;
         }
-        out.row(&[i as f64 / fs, y])?;
-        i += 1;
+        if let Some(e) = bad {
+            return Err(e).with_context(|| name.clone());
+        }
+        read?;
+        if x.len() < BLOCK {
+            break;
+        }
     }
     if let Some((a, b)) = spectra {
         let n = a.samples();

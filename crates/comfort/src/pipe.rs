@@ -369,9 +369,7 @@ mod avx512 {
         mut acc: S,
         sink: &mut impl FnMut(S, [f64; P]) -> S,
     ) -> S {
-        let c = |p: usize, f: fn(&crate::design::Section) -> f64| {
-            vector(|l| f(&lanes[p].c[l]))
-        };
+        let c = |p: usize, f: fn(&crate::design::Section) -> f64| vector(|l| f(&lanes[p].c[l]));
         let b0: [__m512d; P] = std::array::from_fn(|p| c(p, |s| s.b[0]));
         let b1: [__m512d; P] = std::array::from_fn(|p| c(p, |s| s.b[1]));
         let b2: [__m512d; P] = std::array::from_fn(|p| c(p, |s| s.b[2]));
@@ -386,10 +384,8 @@ mod avx512 {
             let mut out = [0.0; P];
             for p in 0..P {
                 // [v, y0, .., y6]: lane 0 from the sample, lane l from lane l-1.
-                let u = _mm512_castsi512_pd(_mm512_alignr_epi64::<7>(
-                    _mm512_castpd_si512(yv[p]),
-                    xv,
-                ));
+                let u =
+                    _mm512_castsi512_pd(_mm512_alignr_epi64::<7>(_mm512_castpd_si512(yv[p]), xv));
                 let yn = _mm512_add_pd(_mm512_mul_pd(b0[p], u), s0[p]);
                 s0[p] = _mm512_add_pd(
                     _mm512_sub_pd(_mm512_mul_pd(b1[p], u), _mm512_mul_pd(a1[p], yn)),
@@ -471,7 +467,14 @@ mod tests {
         let out_b = portable(&mut b, &mut yb, &x, Vec::new(), push);
         for k in Kernel::ALL {
             // (a kernel this CPU lacks runs as the portable one)
-            eprintln!("{k:?}: {}", if k.available() { "run" } else { "not on this CPU" });
+            eprintln!(
+                "{k:?}: {}",
+                if k.available() {
+                    "run"
+                } else {
+                    "not on this CPU"
+                }
+            );
             let mut a = [w, f];
             let mut ya = y0;
             let out_a = steady_on(k, &mut a, &mut ya, &x, Vec::new(), push);
