@@ -7,7 +7,9 @@ same sections (``envsim.weighting_sos``) plus numpy metrics written as the
 fastest honest numpy program (the running window by a cumulative sum, not the
 test oracle's O(n L) convolution; the exponential mean by ``lfilter``). Both
 sides are first checked equal to the oracle of tests/python/test_comfort.py
-(rel 1e-9). Issue target: >= 6x (goal 10x).
+(rel 1e-9). Issue target: >= 6x (goal 10x), judged on the wall-time ratio;
+the on-CPU ratio (``time.process_time``, which other jobs on a shared
+machine do not inflate) is printed beside it, with the CPU model and load.
 
 Usage: python benches/comfort_scipy.py [--quick]
 """
@@ -16,6 +18,7 @@ from __future__ import annotations
 
 import os
 import sys
+import time
 
 import numpy as np
 import scipy.signal as ss
@@ -25,8 +28,24 @@ import envsim
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(HERE, "..", "tests", "python"))
-from scipy_cmp import timeit  # noqa: E402
+from floor_pairs import cpu_model  # noqa: E402
 from test_comfort import _numpy_metrics  # noqa: E402
+
+TARGET, GOAL = 6.0, 10.0
+
+
+def clock(fn) -> tuple[float, float]:
+    """Wall time and on-CPU time (all threads) of one call of ``fn``, s."""
+    w0, c0 = time.perf_counter(), time.process_time()
+    fn()
+    return time.perf_counter() - w0, time.process_time() - c0
+
+
+def best_pairs(fa, fb, repeat: int = 3) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Best wall and on-CPU times of ``fa`` and of ``fb``, timed in turn
+    (a, b, a, b, ...) so that a change of load falls on both."""
+    runs = [(clock(fa), clock(fb)) for _ in range(repeat)]
+    return tuple(tuple(min(r[k][i] for r in runs) for i in range(2)) for k in range(2))
 
 
 def numpy_comfort(x: np.ndarray, fs: float, sos_w: np.ndarray, sos_f: np.ndarray, tau: float = 1.0) -> dict:
@@ -69,14 +88,17 @@ def main() -> int:
     for k, v in fast.items():
         assert abs(ours[k] / v - 1) < 1e-9, (k, ours[k], v)
     sections = sos_w.shape[0] + sos_f.shape[0]
-    te = timeit(lambda: envsim.comfort(x, fs))
-    tr = timeit(lambda: numpy_comfort(x, fs, sos_w, sos_f))
+    load0 = os.getloadavg()[0]
+    (te, ce), (tr, cr) = best_pairs(lambda: envsim.comfort(x, fs), lambda: numpy_comfort(x, fs, sos_w, sos_f))
+    load1 = os.getloadavg()[0]
+    ratio = tr / te
+    verdict = "PASS" if ratio >= TARGET else "FAIL"
     print(f"comfort: {n} samples at {fs:g} Hz, Wk + Wf ({sections} sections), all metrics")
-    print(f"  envsim.comfort {te * 1e3:9.1f} ms   scipy sosfilt + numpy {tr * 1e3:9.1f} ms   ratio {tr / te:5.1f}x  (target >= 6x)")
-    try:
-        print(f"  load: {os.getloadavg()[0]:.1f} (1-min average)")
-    except OSError:
-        pass
+    print(f"  CPU: {cpu_model()}, {os.cpu_count()} cores; load average {load0:.2f} before, {load1:.2f} after")
+    print(f"  envsim.comfort {te * 1e3:9.1f} ms   scipy sosfilt + numpy {tr * 1e3:9.1f} ms   ratio {ratio:5.1f}x  "
+          f"(target >= {TARGET:g}x: {verdict}; goal {GOAL:g}x)")
+    print(f"  on-CPU time    {ce * 1e3:9.1f} ms                         {cr * 1e3:9.1f} ms   ratio {cr / ce:5.1f}x")
+    print(f"  envsim: {te * 1e9 / n:.2f} ns/sample wall, {ce * 1e9 / n:.2f} on-CPU")
     return 0
 
 

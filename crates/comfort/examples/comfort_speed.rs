@@ -77,6 +77,28 @@ fn main() {
             per(t)
         );
     }
+    // The latency floor: the last section of Wk alone, sample after sample
+    // (each state update waits for the one before: y -> a1*y -> - -> + z1 ->
+    // z0 -> + next y). The pipeline runs all 16 sections' recurrences side by
+    // side, so one recurrence's time per sample is its floor.
+    let wk = Filter::new(Weighting::Wk, fs).unwrap();
+    let c = wk.sections()[wk.sections().len() - 1];
+    let (t, _) = best(|| {
+        let mut z = [0.0f64; 2];
+        let mut s = 0.0;
+        for &u in &x {
+            let y = c.b[0] * u + z[0];
+            z[0] = c.b[1] * u - c.a[1] * y + z[1];
+            z[1] = c.b[2] * u - c.a[2] * y;
+            s += y;
+        }
+        std::hint::black_box(s)
+    });
+    println!(
+        "one section's recurrence alone:  {:8.2} ms  {:6.2} ns/sample (the latency floor)",
+        t * 1e3,
+        per(t)
+    );
     let (t, _) = best(|| {
         let mut m = Metrics::new(fs, 1.0).unwrap();
         m.push_block(&x);
