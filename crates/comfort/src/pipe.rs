@@ -2,25 +2,28 @@
 //! recurrences run side by side instead of one after the other.
 //!
 //! A cascade of sections is latency-bound: each section's state update waits
-//! for its own previous update (about a dozen cycles), and a section waits for
-//! the one before it. Skewed, section `k` works on sample `t − k` at step `t`:
+//! for its own previous update (a multiplication and three additions, some
+//! nine cycles), and a section waits for the one before it. Skewed, section
+//! `k` works on sample `t − k` at step `t`:
 //! every section is then independent within a step, so the eight sections of
-//! a filter (padded with exact identities) go four to a 256-bit vector and
-//! each step is a handful of vector operations; a second filter (Wf for MSDV)
-//! runs in the same loop, and so do the metrics, on the outputs as they leave.
+//! a filter (padded with exact identities) go into one 512-bit vector
+//! (AVX-512F) or four to a 256-bit one (AVX), and each step is a handful of
+//! vector operations; a second filter (Wf for MSDV) runs in the same loop,
+//! and so do the metrics, on the outputs as they leave.
 //!
 //! Every section computes exactly what [`crate::Filter::step`] does, in the
 //! same order (`y = b0·u + z0`, `z0 = b1·u − a1·y + z1`, `z1 = b2·u − a2·y`,
 //! no fused multiply-add), so the result is the per-sample result bit for
-//! bit, whichever path runs: the vector kernel (x86-64 with AVX, detected at
-//! run time) or the portable one. The pipeline is filled and drained inside
-//! every call, so the state between calls is the plain per-section state.
+//! bit, whichever path runs: a vector kernel (x86-64 with AVX-512F or AVX,
+//! detected at run time, [`Kernel`]) or the portable one. The pipeline is
+//! filled and drained inside every call, so the state between calls is the
+//! plain per-section state.
 
 use crate::design::Section;
 
-/// Sections per vector.
+/// Sections per 256-bit vector (the AVX kernel).
 const WIDTH: usize = 4;
-/// Vectors per filter.
+/// 256-bit vectors per filter (the AVX kernel).
 const GROUPS: usize = 2;
 /// Sections of a filter in the pipeline (more take the cascade path).
 pub(crate) const DEPTH: usize = WIDTH * GROUPS;
@@ -205,6 +208,8 @@ pub(crate) fn steady_on<const P: usize, S>(
         }
         _ => {}
     }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = kernel; // (only the portable kernel elsewhere)
     portable(lanes, y, x, acc, sink)
 }
 
