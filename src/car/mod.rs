@@ -43,7 +43,7 @@ use std::path::PathBuf;
 
 use envsim_envelope::{EnvelopeSpec, ModelKind};
 use envsim_ringmodel::Integrator;
-use envsim_vehicle::{SeatParams, TyreSpec, Vehicle, VehicleParams};
+use envsim_vehicle::{PointParams, SeatParams, TyreSpec, Vehicle, VehicleParams};
 
 use crate::setup::{RoadKind, SimulationSpec, TyreSource};
 
@@ -198,6 +198,11 @@ pub struct VehicleSpec {
     pub track_width: Option<f64>,
     /// Adds the driver's seat of [`default_seat`] to a car without one.
     pub seat: bool,
+    /// Named body points added to the car's own `[[points]]` (each adds
+    /// the columns `z_<name>`, `a_<name>`; checked by
+    /// [`PointParams::validate_all`], a refusal is [`Error::Field`]
+    /// `points`).
+    pub points: Vec<PointParams>,
 }
 
 impl VehicleSpec {
@@ -210,6 +215,7 @@ impl VehicleSpec {
             v: 0.0,
             track_width: None,
             seat: false,
+            points: Vec::new(),
         }
     }
 
@@ -253,6 +259,11 @@ impl VehicleSpec {
                 );
             }
             p.seat = Some(default_seat(&p));
+        }
+        if !self.points.is_empty() {
+            PointParams::validate_all(&self.points)
+                .or_else(|e| field("points", e.to_string()))?;
+            p.points.extend(self.points.iter().cloned());
         }
         p.validate()?;
         let tir = match (&self.sim.tyre, &p.tyre) {
@@ -435,6 +446,17 @@ impl CarResolved {
             self.v + 0.5 * b.track_rear,
             self.v - 0.5 * b.track_rear,
         ]
+    }
+
+    /// The column names of the run: [`CarRow::names`], then `z_<name>`,
+    /// `a_<name>` of each named body point (in the order given).
+    pub fn column_names(&self) -> Vec<String> {
+        let mut n = CarRow::names();
+        for p in &self.vehicle.params().points {
+            n.push(format!("z_{}", p.name));
+            n.push(format!("a_{}", p.name));
+        }
+        n
     }
 
     /// The wheelbase `L = a + b`, m.

@@ -45,6 +45,8 @@ pub struct CarRun {
     prev: Option<[RoadSample; 4]>,
     slope: bool,
     path_names: [&'static str; 4],
+    /// The named body points `(x, y)`.
+    points: Vec<(f64, f64)>,
 }
 
 /// One row of the car: the vehicle's row, the front axle's `x` and the
@@ -57,30 +59,43 @@ pub struct CarRow {
     pub row: VehicleRow,
     /// The effective road height under each wheel (`fl, fr, rl, rr`), m.
     pub w: [f64; 4],
+    /// Each named body point's vertical displacement and acceleration
+    /// (m, m/s²; [`VehicleRow::at_point`]), in the order of the car's
+    /// points.
+    pub points: Vec<(f64, f64)>,
 }
 
 impl CarRow {
-    /// The column names of [`CarRow::write_values`] (SPEC §14, then the
-    /// effective road of each wheel).
+    /// The column names of [`CarRow::write_values`] for a car without
+    /// named points (SPEC §14 with the pitch and roll accelerations
+    /// `theta_dd`, `phi_dd` beside `a_body`, then the effective road of each
+    /// wheel); [`CarResolved::column_names`] adds the points'.
     pub fn names() -> Vec<String> {
-        let mut n: Vec<String> = ["t", "x", "z_body", "theta", "phi", "a_body", "a_seat"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
+        let mut n: Vec<String> = [
+            "t", "x", "z_body", "theta", "phi", "a_body", "theta_dd", "phi_dd", "a_seat",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
         for p in ["fz", "travel", "deflection", "w"] {
             n.extend(WHEELS.iter().map(|w| format!("{p}_{w}")));
         }
         n
     }
 
-    /// Appends the values in the order of [`CarRow::names`].
+    /// Appends the values in the order of [`CarResolved::column_names`].
     pub fn write_values(&self, out: &mut Vec<f64>) {
         let r = &self.row;
-        out.extend([r.t, self.x, r.z_body, r.theta, r.phi, r.a_body, r.a_seat]);
+        out.extend([
+            r.t, self.x, r.z_body, r.theta, r.phi, r.a_body, r.theta_dd, r.phi_dd, r.a_seat,
+        ]);
         out.extend(r.fz);
         out.extend(r.travel);
         out.extend(r.deflection);
         out.extend(self.w);
+        for &(z, a) in &self.points {
+            out.extend([z, a]);
+        }
     }
 }
 
@@ -178,6 +193,13 @@ impl CarResolved {
             prev: None,
             slope: self.slope,
             path_names: WHEELS,
+            points: self
+                .vehicle
+                .params()
+                .points
+                .iter()
+                .map(|p| (p.x, p.y))
+                .collect(),
         })
     }
 }
@@ -364,22 +386,37 @@ impl CarRun {
             }
         }
         self.next += 1;
+        let points = self
+            .points
+            .iter()
+            .map(|&(x, y)| row.at_point(x, y))
+            .collect();
         Ok(Some(CarRow {
             x: self.x0 + k as f64 * self.dx,
             row,
             w,
+            points,
         }))
     }
 }
 
-/// Collects rows into columns ([`CarRow::names`]).
-#[derive(Debug, Default)]
+/// Collects rows into columns ([`CarResolved::column_names`]).
+#[derive(Debug)]
 pub(crate) struct Columns {
+    names: Vec<String>,
     columns: Vec<Vec<f64>>,
     buf: Vec<f64>,
 }
 
 impl Columns {
+    pub(crate) fn new(names: Vec<String>) -> Self {
+        Columns {
+            names,
+            columns: Vec::new(),
+            buf: Vec::new(),
+        }
+    }
+
     pub(crate) fn put(&mut self, row: &CarRow) {
         self.buf.clear();
         row.write_values(&mut self.buf);
@@ -392,7 +429,7 @@ impl Columns {
     }
 
     pub(crate) fn output(self) -> Output {
-        let names = CarRow::names();
+        let names = self.names;
         let columns = if self.columns.is_empty() {
             vec![Vec::new(); names.len()]
         } else {

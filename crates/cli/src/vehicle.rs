@@ -10,7 +10,7 @@ use anyhow::{Context, Result, bail};
 use envsim::car::{CarRow, CarSource, VehicleSpec};
 use envsim::envelope::{EnvelopeSpec, ModelKind};
 use envsim::setup::{SimulationSpec, Slope, TyreSource};
-use envsim::vehicle::{PRESETS, VehicleParams};
+use envsim::vehicle::{PRESETS, PointParams, VehicleParams};
 
 use crate::args::envelope::ModelArg;
 use crate::args::run::{IntegratorChoice, SlopeChoice};
@@ -35,20 +35,33 @@ Examples:
   envsim vehicle simulate examples/data/belgian_block.crg --preset sedan \\
     --speed 10 --tir examples/data/tno_205_60r15.tir | envsim rainflow - \\
     --column fz_fl
+  envsim vehicle simulate examples/data/belgian_block.crg --preset sedan \\
+    --speed 10 --point driver_floor:-0.2:0.37 | envsim comfort - \\
+    --column a_driver_floor
 
 Road: a .crg grid (wheels at v +- T/2, each path enveloped with --model
 scp|rwf|dec along it, or dec3d across the tyre width) or a CSV with
 x,z_left,z_right (x,z: identical tracks); the rear wheels follow the front
 ones a wheelbase later. Output: one row per road sample from the one where
 the rear axle is on the road's start: t,x (front axle), z_body, theta
-(pitch, nose up), phi (roll, left up), a_body, a_seat (0 without a seat),
-fz_fl,fz_fr,fz_rl,fz_rr (road forces, N), travel_* (suspension, compression
-+), deflection_* (tyre), w_* (the effective road under each wheel).";
+(pitch, nose up), phi (roll, left up), a_body, theta_dd, phi_dd (pitch and
+roll accelerations, rad/s^2), a_seat (0 without a seat), fz_fl,fz_fr,fz_rl,
+fz_rr (road forces, N), travel_* (suspension, compression +), deflection_*
+(tyre), w_* (the effective road under each wheel), then z_NAME, a_NAME of
+each named body point (--point, [[points]]): z_body + x*theta + y*phi and
+a_body + x*theta_dd + y*phi_dd, x ahead of and y left of the centre of mass.";
 
 const MODES_EXAMPLES: &str = "\
 Examples:
   envsim vehicle modes --preset sedan
-  envsim vehicle modes --preset suv --seat --json";
+  envsim vehicle modes --preset suv --seat --json
+  envsim vehicle modes --preset sedan --damped
+
+Without --damped: the undamped modes (eigenvectors of K, M) with the modal
+damping ratio of each. With --damped: the eigenvalues l of the damped state
+matrix (one of each complex pair; each real one of an overdamped mode, with
+f_d = 0): f_n = |l|/2pi, zeta = -Re l/|l|, f_d = Im l/2pi, labelled by the
+same kinetic-energy rule.";
 
 const PARAMS_EXAMPLES: &str = "\
 Examples:
@@ -115,6 +128,7 @@ impl CarArgs {
             v: 0.0,
             track_width: self.track_width,
             seat: self.seat,
+            points: Vec::new(),
         }
     }
 }
@@ -146,6 +160,10 @@ pub struct SimulateArgs {
     /// The slope the tyres see: central (the envelope's) or none (beta = 0).
     #[arg(long, value_enum, default_value = "central")]
     pub slope: SlopeChoice,
+    /// A named body point NAME:X:Y (m ahead of, m left of the centre of
+    /// mass; repeatable): adds the columns z_NAME and a_NAME.
+    #[arg(long, value_name = "NAME:X:Y", allow_hyphen_values = true)]
+    pub point: Vec<String>,
     /// Output CSV (default standard output).
     #[arg(short, long, value_name = "OUT")]
     pub output: Option<String>,
@@ -160,6 +178,10 @@ pub struct ModesArgs {
     /// JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// The damped modes (eigenvalues of the state matrix) instead of the
+    /// undamped ones with their modal damping.
+    #[arg(long)]
+    pub damped: bool,
 }
 
 /// Arguments of `envsim vehicle params`.
@@ -189,8 +211,14 @@ fn simulate(args: SimulateArgs) -> Result<()> {
         integrator: args.integrator.into(),
         ..SimulationSpec::default()
     };
+    let points = args
+        .point
+        .iter()
+        .map(|p| point_arg(p))
+        .collect::<Result<Vec<_>, _>>()?;
     let spec = VehicleSpec {
         v: args.v.unwrap_or(0.0),
+        points,
         ..args.car.spec(sim)
     };
     let car = spec.resolve()?;
@@ -200,7 +228,7 @@ fn simulate(args: SimulateArgs) -> Result<()> {
     let name = crate::io::display_name(&args.road);
     // The output is opened with the first row (or at the end): an error
     // found before it leaves no header behind.
-    let open = || CsvOut::create(args.output.as_deref(), &[&args.road], &CarRow::names());
+    let open = || CsvOut::create(args.output.as_deref(), &[&args.road], &car.column_names());
     let mut out: Option<CsvOut> = None;
     let mut buf = Vec::with_capacity(32);
     let mut put = |row: &CarRow, out: &mut Option<CsvOut>| -> Result<()> {
@@ -269,14 +297,34 @@ fn simulate(args: SimulateArgs) -> Result<()> {
     finish(out)
 }
 
+/// `NAME:X:Y` of `--point` (the name is checked by the car).
+fn point_arg(text: &str) -> Result<PointParams, crate::UsageError> {
+    let bad = || {
+        crate::UsageError(format!(
+            "--point {text:?}: expected NAME:X:Y (m ahead of, m left of the centre of mass), e.g. driver_floor:-0.2:0.37"
+        ))
+    };
+    let mut parts = text.split(':');
+    let (Some(name), Some(x), Some(y), None) =
+        (parts.next(), parts.next(), parts.next(), parts.next())
+    else {
+        return Err(bad());
+    };
+    let num = |s: &str| s.trim().parse::<f64>().map_err(|_| bad());
+    Ok(PointParams::new(name, num(x)?, num(y)?))
+}
+
 fn modes(args: ModesArgs) -> Result<()> {
     let spec = args.car.spec(SimulationSpec::default());
     let (car, notes) = spec.vehicle()?;
     for n in &notes {
         crate::note(format_args!("{n}"));
     }
-    let modes = car.modes()?;
     let limit = car.rk4_step_limit()?;
+    if args.damped {
+        return damped_modes(&car, limit, args.json);
+    }
+    let modes = car.modes()?;
     let mut out = crate::io::out::stdout()?;
     if args.json {
         let list: Vec<serde_json::Value> = modes
@@ -316,6 +364,55 @@ fn modes(args: ModesArgs) -> Result<()> {
     Ok(())
 }
 
+fn damped_modes(car: &envsim::vehicle::Vehicle, limit: f64, json: bool) -> Result<()> {
+    let modes = car.damped_modes()?;
+    let mut out = crate::io::out::stdout()?;
+    let name = &car.params().name;
+    if json {
+        let list: Vec<serde_json::Value> = modes
+            .iter()
+            .map(|m| {
+                serde_json::json!({
+                    "label": m.label,
+                    "freq_hz": m.freq_hz,
+                    "damped_freq_hz": m.damped_freq_hz,
+                    "damping_ratio": m.damping_ratio,
+                    "re": m.re,
+                    "im": m.im,
+                })
+            })
+            .collect();
+        let doc = serde_json::json!({
+            "name": name,
+            "damped": true,
+            "rk4_dt_limit_s": limit,
+            "modes": list,
+        });
+        writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
+        return Ok(());
+    }
+    writeln!(
+        out,
+        "{}: full car, {} damped modes, RK4 step limit {:.3e} s",
+        if name.is_empty() { "custom" } else { name },
+        modes.len(),
+        limit
+    )?;
+    writeln!(
+        out,
+        "{:<32} {:>10} {:>10} {:>8}",
+        "mode", "f_n [Hz]", "f_d [Hz]", "zeta"
+    )?;
+    for m in &modes {
+        writeln!(
+            out,
+            "{:<32} {:>10.3} {:>10.3} {:>8.4}",
+            m.label, m.freq_hz, m.damped_freq_hz, m.damping_ratio
+        )?;
+    }
+    Ok(())
+}
+
 fn params(args: ParamsArgs) -> Result<()> {
     let p = VehicleParams::preset(&args.preset)
         .map_err(|e| crate::UsageError(format!("--preset: {e} ({})", PRESETS.join(", "))))?;
@@ -333,6 +430,7 @@ fn flag_of(field: &str) -> &str {
         "v" => "--v",
         "track_width" => "--track-width",
         "seat" => "--seat",
+        "points" => "--point",
         "dx" => "--dx",
         f => crate::args::flags::of_field(f.strip_prefix("sim.").unwrap_or(f)).unwrap_or(f),
     }

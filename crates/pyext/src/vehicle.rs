@@ -8,7 +8,7 @@ use pyo3::types::{PyDict, PyList, PyString, PyTuple};
 use envsim::car::{CarSource, Error, VehicleSpec};
 use envsim::envelope::{EnvelopeSpec, ModelKind};
 use envsim::setup::{SimulationSpec, Slope, TyreSource};
-use envsim::vehicle::VehicleParams;
+use envsim::vehicle::{PointParams, VehicleParams};
 
 use crate::error::{FormatsError, RingError, bad_input};
 use crate::ring::SetupError;
@@ -74,36 +74,40 @@ fn car_source(preset: Option<&str>, params: Option<&Bound<'_, PyAny>>) -> PyResu
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-fn spec(
+/// The car of a run: `preset=`/`params=`, `tir=`, `track_width=`, `seat=`
+/// (the run's own fields at their defaults).
+fn car_spec(
     preset: Option<&str>,
     params: Option<&Bound<'_, PyAny>>,
-    speed: f64,
-    model: &str,
-    v: f64,
     tir: Option<std::path::PathBuf>,
-    integrator: &str,
-    dt: Option<f64>,
-    slope: &str,
     track_width: Option<f64>,
     seat: bool,
 ) -> PyResult<VehicleSpec> {
-    let model: ModelKind = model.parse().map_err(crate::error::EnvelopeError)?;
-    Ok(VehicleSpec {
-        car: car_source(preset, params)?,
-        sim: SimulationSpec {
-            tyre: tir.map_or_else(TyreSource::default, TyreSource::Tir),
-            envelope: Some(EnvelopeSpec::new(model)),
-            slope: slope.parse::<Slope>().map_err(SetupError)?,
-            speed,
-            dt,
-            integrator: integrator.parse().map_err(RingError::from)?,
-            ..SimulationSpec::default()
-        },
-        v,
-        track_width,
-        seat,
-    })
+    let mut s = VehicleSpec::new(car_source(preset, params)?);
+    s.sim.tyre = tir.map_or_else(TyreSource::default, TyreSource::Tir);
+    s.track_width = track_width;
+    s.seat = seat;
+    Ok(s)
+}
+
+/// `points={"name": (x, y)}` (the names are checked by the car).
+fn points_arg(points: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<PointParams>> {
+    let Some(d) = points else {
+        return Ok(Vec::new());
+    };
+    d.iter()
+        .map(|(k, v)| {
+            let name: String = k
+                .extract()
+                .map_err(|_| bad_input("points: the keys are point names (str)"))?;
+            let (x, y): (f64, f64) = v.extract().map_err(|_| {
+                bad_input(format!(
+                    "points[{name:?}]: expected (x, y), m ahead of and left of the centre of mass"
+                ))
+            })?;
+            Ok(PointParams::new(name, x, y))
+        })
+        .collect()
 }
 
 /// The road argument: a path (an OpenCRG file) or `(x, z_left, z_right)`.
@@ -141,11 +145,14 @@ fn road_arg(road: &Bound<'_, PyAny>) -> PyResult<Road> {
 /// arrays (two tracks, x uniform). The car: `preset` ("sedan", "suv") or
 /// `params` (a TOML path or a dict as `vehicle_params` returns); `tir` a
 /// `.tir` tyre for every wheel; `seat=True` adds the default driver seat.
+/// `points={"name": (x, y)}` adds named body points (m ahead of and left of
+/// the centre of mass): the columns `z_<name>`, `a_<name>`.
 /// Returns a dict of float64 arrays with the CLI's `vehicle simulate`
-/// columns (`t, x, z_body, theta, phi, a_body, a_seat, fz_*, travel_*,
-/// deflection_*, w_*`); the first row has the rear axle on the road's start.
+/// columns (`t, x, z_body, theta, phi, a_body, theta_dd, phi_dd, a_seat,
+/// fz_*, travel_*, deflection_*, w_*`, then each point's); the first row
+/// has the rear axle on the road's start.
 #[pyfunction]
-#[pyo3(signature = (road, *, preset=None, params=None, speed, model="dec", v=0.0, tir=None, integrator="rk4", dt=None, slope="central", track_width=None, seat=false))]
+#[pyo3(signature = (road, *, preset=None, params=None, speed, model="dec", v=0.0, tir=None, integrator="rk4", dt=None, slope="central", track_width=None, seat=false, points=None))]
 #[allow(clippy::too_many_arguments)]
 fn vehicle_simulate<'py>(
     py: Python<'py>,
@@ -161,20 +168,21 @@ fn vehicle_simulate<'py>(
     slope: &str,
     track_width: Option<f64>,
     seat: bool,
+    points: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let spec = spec(
-        preset,
-        params,
+    let mut spec = car_spec(preset, params, tir, track_width, seat)?;
+    let model: ModelKind = model.parse().map_err(crate::error::EnvelopeError)?;
+    spec.sim = SimulationSpec {
+        tyre: spec.sim.tyre,
+        envelope: Some(EnvelopeSpec::new(model)),
+        slope: slope.parse::<Slope>().map_err(SetupError)?,
         speed,
-        model,
-        v,
-        tir,
-        integrator,
         dt,
-        slope,
-        track_width,
-        seat,
-    )?;
+        integrator: integrator.parse().map_err(RingError::from)?,
+        ..SimulationSpec::default()
+    };
+    spec.v = v;
+    spec.points = points_arg(points)?;
     let road = road_arg(road)?;
     let out = crate::array::compute(py, usize::MAX, move || -> Result<_, Box<Error>> {
         let car = spec.resolve()?;
@@ -197,9 +205,12 @@ fn vehicle_simulate<'py>(
 /// The modes of the linearised full car (`vehicle modes`): a dict with
 /// `label` (list of str: bounce, pitch, roll, hop ..., seat, tyre ...),
 /// `freq_hz` and `damping_ratio` (float64 arrays, the modal damping of the
-/// undamped mode).
+/// undamped mode). `damped=True`: the eigenvalues `λ` of the damped state
+/// matrix (`vehicle modes --damped`), `freq_hz = |λ|/2π`, `damping_ratio =
+/// −Re λ/|λ|`, and `damped_freq_hz = Im λ/2π`, `re`, `im` (one of each
+/// complex pair; both real ones of an overdamped mode).
 #[pyfunction]
-#[pyo3(signature = (*, preset=None, params=None, tir=None, track_width=None, seat=false))]
+#[pyo3(signature = (*, preset=None, params=None, tir=None, track_width=None, seat=false, damped=false))]
 fn vehicle_modes<'py>(
     py: Python<'py>,
     preset: Option<&str>,
@@ -207,24 +218,26 @@ fn vehicle_modes<'py>(
     tir: Option<std::path::PathBuf>,
     track_width: Option<f64>,
     seat: bool,
+    damped: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mut s = spec(
-        preset,
-        params,
-        1.0,
-        "dec",
-        0.0,
-        tir,
-        "rk4",
-        None,
-        "central",
-        track_width,
-        seat,
-    )?;
-    s.sim.envelope = None;
+    let s = car_spec(preset, params, tir, track_width, seat)?;
     let (car, _) = s.vehicle().map_err(CarError)?;
-    let modes = car.modes().map_err(|e| CarError(e.into()))?;
     let d = PyDict::new(py);
+    if damped {
+        let modes = car.damped_modes().map_err(|e| CarError(e.into()))?;
+        let col = |f: fn(&envsim::vehicle::DampedMode) -> f64| {
+            modes.iter().map(f).collect::<Vec<_>>().into_pyarray(py)
+        };
+        let labels: Vec<String> = modes.iter().map(|m| m.label.clone()).collect();
+        d.set_item("label", labels)?;
+        d.set_item("freq_hz", col(|m| m.freq_hz))?;
+        d.set_item("damping_ratio", col(|m| m.damping_ratio))?;
+        d.set_item("damped_freq_hz", col(|m| m.damped_freq_hz))?;
+        d.set_item("re", col(|m| m.re))?;
+        d.set_item("im", col(|m| m.im))?;
+        return Ok(d);
+    }
+    let modes = car.modes().map_err(|e| CarError(e.into()))?;
     let labels: Vec<String> = modes.iter().map(|m| m.label.clone()).collect();
     d.set_item("label", labels)?;
     d.set_item(

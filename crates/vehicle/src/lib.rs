@@ -36,7 +36,9 @@ pub use damped::DampedMode;
 pub use implicit::Trapezoidal;
 pub use model::{Corner, Layout, MAX_CORNERS, N_DOF, SEAT, Vehicle, VehicleState, corner_dof};
 pub use modes::VehicleMode;
-pub use params::{AxleParams, BodyParams, PRESETS, SeatParams, TyreSpec, VehicleParams};
+pub use params::{
+    AxleParams, BodyParams, PRESETS, PointParams, SeatParams, TyreSpec, VehicleParams,
+};
 pub use step::{VehicleRow, VehicleSim};
 
 /// Errors of this crate.
@@ -50,6 +52,14 @@ pub enum Error {
         key: String,
         /// The value.
         value: f64,
+        /// Why.
+        reason: &'static str,
+    },
+    /// A named body point (`[[points]]`) refused.
+    #[error("point {name:?}: {reason}")]
+    InvalidPoint {
+        /// The name as given.
+        name: String,
         /// Why.
         reason: &'static str,
     },

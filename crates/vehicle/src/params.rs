@@ -62,6 +62,74 @@ pub struct SeatParams {
     pub damping: f64,
 }
 
+/// A named body point (`[[points]]`): the run adds its vertical
+/// displacement `z_<name>` and acceleration `a_<name>`
+/// ([`crate::VehicleRow::at_point`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointParams {
+    /// Name: a lower-case letter, then lower-case letters, digits or `_`
+    /// (at most 32 characters; not `body` or `seat`, whose columns exist).
+    pub name: String,
+    /// Position ahead of the centre of mass, m.
+    pub x: f64,
+    /// Position left of the centre of mass, m.
+    #[serde(default)]
+    pub y: f64,
+}
+
+impl PointParams {
+    /// A point.
+    pub fn new(name: impl Into<String>, x: f64, y: f64) -> Self {
+        PointParams {
+            name: name.into(),
+            x,
+            y,
+        }
+    }
+
+    /// Checks a list of points: each name ([`PointParams::name`]), no name
+    /// twice, finite coordinates ([`Error::InvalidPoint`],
+    /// [`Error::InvalidParameter`] with the key `points.<name>.x`).
+    pub fn validate_all(points: &[PointParams]) -> Result<(), Error> {
+        for (i, p) in points.iter().enumerate() {
+            let bad = |reason: &'static str| Error::InvalidPoint {
+                name: p.name.clone(),
+                reason,
+            };
+            let mut chars = p.name.chars();
+            if !chars.next().is_some_and(|c| c.is_ascii_lowercase())
+                || !chars.all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+            {
+                return Err(bad(
+                    "a point name is a lower-case letter, then lower-case letters, digits or _",
+                ));
+            }
+            if p.name.len() > 32 {
+                return Err(bad("a point name has at most 32 characters"));
+            }
+            if p.name == "body" || p.name == "seat" {
+                return Err(bad(
+                    "is taken: the columns a_body and a_seat exist (choose another name)",
+                ));
+            }
+            if points[..i].iter().any(|q| q.name == p.name) {
+                return Err(bad("is given twice"));
+            }
+            for (axis, value) in [("x", p.x), ("y", p.y)] {
+                if !value.is_finite() {
+                    return Err(Error::InvalidParameter {
+                        key: format!("points.{}.{axis}", p.name),
+                        value,
+                        reason: "must be finite",
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The tyre of every wheel (`[tyre]`): a preset of `envsim-ringmodel`, a
 /// parameter table as there, or a `.tir` file (mapped by the facade).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -128,6 +196,9 @@ pub struct VehicleParams {
     pub seat: Option<SeatParams>,
     /// The tyre.
     pub tyre: TyreSpec,
+    /// Named body points (`[[points]]`; none when absent).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub points: Vec<PointParams>,
 }
 
 impl VehicleParams {
@@ -168,6 +239,7 @@ impl VehicleParams {
             tyre: TyreSpec::Preset {
                 preset: "tno-205-60-r15".into(),
             },
+            points: Vec::new(),
         }
     }
 
@@ -203,6 +275,7 @@ impl VehicleParams {
             tyre: TyreSpec::Preset {
                 preset: "tno-205-60-r15".into(),
             },
+            points: Vec::new(),
         }
     }
 
@@ -325,6 +398,6 @@ impl VehicleParams {
                 }
             }
         }
-        Ok(())
+        PointParams::validate_all(&self.points)
     }
 }

@@ -147,6 +147,10 @@ pub struct VehicleRow {
     pub phi: f64,
     /// Body heave acceleration, m/s².
     pub a_body: f64,
+    /// Pitch angular acceleration `θ̈`, rad/s² (nose up; small angles).
+    pub theta_dd: f64,
+    /// Roll angular acceleration `φ̈`, rad/s² (left up; 0 for the half car).
+    pub phi_dd: f64,
     /// Seat acceleration, m/s² (0 without a seat).
     pub a_seat: f64,
     /// Road force per corner, N.
@@ -155,6 +159,21 @@ pub struct VehicleRow {
     pub travel: [f64; MAX_CORNERS],
     /// Tyre deflection per corner (the rim's, from the unloaded radius), m.
     pub deflection: [f64; MAX_CORNERS],
+}
+
+impl VehicleRow {
+    /// Vertical displacement and acceleration (m, m/s²) of the body point
+    /// `x` ahead of and `y` left of the centre of mass, small angles (SPEC
+    /// §14's body point `z + x θ + y φ`): `(z_body + x θ + y φ,
+    /// a_body + x θ̈ + y φ̈)`. At the centre of mass these are `z_body` and
+    /// `a_body`; the half car has `φ = φ̈ = 0`.
+    #[inline]
+    pub fn at_point(&self, x: f64, y: f64) -> (f64, f64) {
+        (
+            self.z_body + (x * self.theta + y * self.phi),
+            self.a_body + (x * self.theta_dd + y * self.phi_dd),
+        )
+    }
 }
 
 /// Streaming simulation: one row per pushed set of corner road samples.
@@ -304,6 +323,8 @@ impl VehicleSim {
             theta: s.q[1],
             phi: s.q[2],
             a_body: a[0],
+            theta_dd: a[1],
+            phi_dd: a[2],
             a_seat: a[crate::model::SEAT],
             fz: [0.0; MAX_CORNERS],
             travel: [0.0; MAX_CORNERS],

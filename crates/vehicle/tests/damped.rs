@@ -5,34 +5,18 @@
 use envsim_ringmodel::{Model, TyreParams};
 use envsim_vehicle::{TyreSpec, Vehicle, VehicleParams};
 
-/// The half car with `I = m a b` on the quarter-car preset's suspension:
-/// its axles are two ringmodel quarter cars with body masses (m/2) b/L and
-/// (m/2) a/L.
+mod common;
+
+/// The decoupled half car and its two quarter cars (front, rear).
 fn decoupled(a: f64, b: f64) -> (Vehicle, Vec<Model>) {
-    let qc = TyreParams::quarter_car();
-    let mut p = VehicleParams::sedan();
-    p.body.mass = 1480.0;
-    p.body.i_pitch = 1480.0 * a * b;
-    p.body.a = a;
-    p.body.b = b;
-    for ax in [&mut p.front, &mut p.rear] {
-        ax.spring = qc.masses[1].k;
-        ax.damper = qc.masses[1].c;
-        ax.unsprung_mass = qc.masses[1].mass;
-        ax.anti_roll = 0.0;
-    }
-    p.tyre = TyreSpec::Preset {
-        preset: "tno-205-60-r15".into(),
-    };
+    let (p, qc) = common::decoupled_half_car(a, b);
     let l = a + b;
-    let quarter = |mass: f64| {
-        let mut q = qc.clone();
-        q.masses[0].mass = mass;
-        Model::new(&q).unwrap()
-    };
     (
         Vehicle::half(&p).unwrap(),
-        vec![quarter(740.0 * b / l), quarter(740.0 * a / l)],
+        vec![
+            common::quarter_model(&qc, 740.0 * b / l),
+            common::quarter_model(&qc, 740.0 * a / l),
+        ],
     )
 }
 

@@ -9,6 +9,8 @@ use envsim_vehicle::{
 };
 use nalgebra::DMatrix;
 
+mod common;
+
 const DX: f64 = 0.001;
 const SPEED: f64 = 10.0;
 const DT: f64 = DX / SPEED;
@@ -70,30 +72,13 @@ fn full_car_with_identical_tracks_is_the_half_car_bit_for_bit() {
 /// the given body masses, and the half car whose pitch inertia decouples them.
 fn half_vs_quarter_cars(a: f64, b: f64) {
     let l = a + b;
-    let qc = TyreParams::quarter_car();
-    let mut p = VehicleParams::sedan();
-    // half car: body mass m/2 = 740 kg, I/2 = (m/2) a b
-    p.body.mass = 1480.0;
-    p.body.i_pitch = 1480.0 * a * b;
-    p.body.a = a;
-    p.body.b = b;
-    for ax in [&mut p.front, &mut p.rear] {
-        ax.spring = qc.masses[1].k;
-        ax.damper = qc.masses[1].c;
-        ax.unsprung_mass = qc.masses[1].mass;
-        ax.anti_roll = 0.0;
-    }
-    p.tyre = TyreSpec::Preset {
-        preset: "tno-205-60-r15".into(),
-    };
+    let (p, qc) = common::decoupled_half_car(a, b);
     let car = Vehicle::half(&p).unwrap();
     let mut sim = VehicleSim::new(car, DT).unwrap();
     // the quarter cars: body mass (m/2) b/L front, (m/2) a/L rear
     let quarter = |mass: f64| {
-        let mut q = qc.clone();
-        q.masses[0].mass = mass;
         let opts = SimOptions::new(DX, SPEED);
-        let s = Simulator::new(Model::new(&q).unwrap(), &opts).unwrap();
+        let s = Simulator::new(common::quarter_model(&qc, mass), &opts).unwrap();
         assert_eq!(s.substeps(), 1);
         s
     };
