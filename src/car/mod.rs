@@ -261,8 +261,7 @@ impl VehicleSpec {
             p.seat = Some(default_seat(&p));
         }
         if !self.points.is_empty() {
-            PointParams::validate_all(&self.points)
-                .or_else(|e| field("points", e.to_string()))?;
+            PointParams::validate_all(&self.points).or_else(|e| field("points", e.to_string()))?;
             p.points.extend(self.points.iter().cloned());
         }
         p.validate()?;

@@ -225,6 +225,13 @@ impl Vehicle {
                 });
             }
             p.masses = masses;
+            // The tyre's "axle" (its wheel centre, the top of the tyre
+            // alone) is the unsprung mass of the corner's chain.
+            if let Some(v) = p.vertical.as_mut()
+                && v.rim.as_deref() == Some("axle")
+            {
+                v.rim = Some("unsprung".into());
+            }
             let model = Model::new(&p).map_err(|e| Error::Tyre {
                 wheel: name.into(),
                 source: e,

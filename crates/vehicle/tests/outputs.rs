@@ -90,12 +90,7 @@ fn pitch_and_roll_accelerations_obey_the_body_equations() {
     let mut checked = 0;
     for (row, st) in rows.iter().step_by(50) {
         let (q, u) = (&st.q, &st.u);
-        let point = |x: f64, y: f64| {
-            (
-                q[0] + x * q[1] + y * q[2],
-                u[0] + x * u[1] + y * u[2],
-            )
-        };
+        let point = |x: f64, y: f64| (q[0] + x * q[1] + y * q[2], u[0] + x * u[1] + y * u[2]);
         // suspension travel and rate (compression positive) per corner
         let mut travel = [(0.0, 0.0); 4];
         for (i, &(x, y, _)) in corners.iter().enumerate() {
@@ -198,7 +193,10 @@ fn named_points_are_checked_once_here() {
     ])
     .unwrap_err();
     assert!(e.to_string().contains("twice"), "{e}");
-    for (x, y, key) in [(f64::NAN, 0.0, "points.p.x"), (0.0, f64::INFINITY, "points.p.y")] {
+    for (x, y, key) in [
+        (f64::NAN, 0.0, "points.p.x"),
+        (0.0, f64::INFINITY, "points.p.y"),
+    ] {
         let e = with(vec![PointParams::new("p", x, y)]).unwrap_err();
         assert!(
             matches!(&e, Error::InvalidParameter { key: k, .. } if k == key),
@@ -212,7 +210,10 @@ fn named_points_are_checked_once_here() {
     );
     let p = VehicleParams::from_toml_str(&text).unwrap();
     assert_eq!(p.points, vec![PointParams::new("driver_floor", -0.2, 0.37)]);
-    assert_eq!(VehicleParams::from_toml_str(&p.to_toml_string()).unwrap(), p);
+    assert_eq!(
+        VehicleParams::from_toml_str(&p.to_toml_string()).unwrap(),
+        p
+    );
     let bad = text.replace("y = 0.37", "z = 0.37");
     assert!(matches!(
         VehicleParams::from_toml_str(&bad),
@@ -220,8 +221,5 @@ fn named_points_are_checked_once_here() {
     ));
     let dup = format!("{text}[[points]]\nname = \"driver_floor\"\nx = 0.0\n");
     let p = VehicleParams::from_toml_str(&dup).unwrap();
-    assert!(matches!(
-        Vehicle::full(&p),
-        Err(Error::InvalidPoint { .. })
-    ));
+    assert!(matches!(Vehicle::full(&p), Err(Error::InvalidPoint { .. })));
 }

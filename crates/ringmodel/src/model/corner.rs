@@ -90,6 +90,23 @@ impl Model {
         } else {
             (0.0, 0.0, 0.0)
         };
+        if self.fixed && self.rim.is_none() && self.btm.is_some() {
+            // The rim is the top point itself (`vertical.rim = "axle"`):
+            // bottoming acts between it and the road, its deflection
+            // measured from the moving top, its force pushing the top up.
+            let n = self.n;
+            let fc = self.contact_force(z[n - 1], v[n - 1], &inp);
+            self.net_forces_below(z, v, fc, zt, vt, fx, a);
+            let fb = self.bottoming_added(z, inp.w - zt, fc);
+            for j in 0..n {
+                a[j] *= self.inv_m[j];
+            }
+            let top = self.f_link0[0] + self.k[0] * (z[0] - zt) + self.c[0] * (v[0] - vt) + fx;
+            return CornerForces {
+                fz: fc + fb,
+                top: top + fb,
+            };
+        }
         let fz = self.accel_below(z, v, &inp, zt, vt, fx, a);
         let top = if self.fixed {
             self.f_link0[0] + self.k[0] * (z[0] - zt) + self.c[0] * (v[0] - vt) + fx
