@@ -42,6 +42,8 @@ pub struct CarRun {
     pushed: u64,
     /// The next front index to emit.
     next: u64,
+    /// The first front index emitted.
+    first: u64,
     prev: Option<[RoadSample; 4]>,
     slope: bool,
     path_names: [&'static str; 4],
@@ -190,6 +192,7 @@ impl CarResolved {
             dx,
             pushed: 0,
             next: m as u64 + u64::from(d - m > 0.0),
+            first: m as u64 + u64::from(d - m > 0.0),
             prev: None,
             slope: self.slope,
             path_names: WHEELS,
@@ -208,7 +211,7 @@ impl CarRun {
     /// Samples needed before the first row: the wheelbase in spacings
     /// (rounded up), plus one.
     pub fn first_row(&self) -> u64 {
-        self.next
+        self.first
     }
 
     /// Pushes the raw heights of the four wheel paths at `x`

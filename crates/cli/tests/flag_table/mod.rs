@@ -534,6 +534,7 @@ pub fn table(cmd: &str, f: &Files) -> Option<Table> {
                 ("integrator", row(Some("implicit"))),
                 ("dt", row(Some("1e-4"))),
                 ("slope", row(Some("none"))),
+                ("point", row(Some("floor:-0.2:0.37"))),
                 ("output", row(Some("out.csv"))),
             ]);
             models(&["--preset", "sedan", "--speed", "20"])
@@ -546,6 +547,7 @@ pub fn table(cmd: &str, f: &Files) -> Option<Table> {
                 ("track-width", row(Some("1.2"))),
                 ("seat", row(None)),
                 ("json", row(None)),
+                ("damped", row(None)),
             ]);
             vec![("", s(&["--preset", "sedan"]))]
         }
