@@ -548,12 +548,15 @@ def vehicle_simulate(
     slope: str = "central",
     track_width: float | None = None,
     seat: bool = False,
+    points: dict[str, tuple[float, float]] | None = None,
 ) -> dict[str, npt.NDArray[np.float64]]:
     """The full car on ``road`` at ``speed`` (m/s): an OpenCRG path (wheels at
     ``v ± T/2``, each path through ``model`` "scp"/"rwf"/"dec" or "dec3d") or
     ``(x, z_left, z_right)`` arrays; the car from ``preset`` or ``params``
-    (TOML path or dict); keys t, x, z_body, theta, phi, a_body, a_seat, fz_*,
-    travel_*, deflection_*, w_* (fl, fr, rl, rr)."""
+    (TOML path or dict); keys t, x, z_body, theta, phi, a_body, theta_dd,
+    phi_dd, a_seat, fz_*, travel_*, deflection_*, w_* (fl, fr, rl, rr), then
+    z_<name>, a_<name> of each of ``points`` ({name: (x, y)}, m ahead of and
+    left of the centre of mass)."""
 
 def vehicle_modes(
     *,
@@ -562,9 +565,11 @@ def vehicle_modes(
     tir: str | _os.PathLike[str] | None = None,
     track_width: float | None = None,
     seat: bool = False,
+    damped: bool = False,
 ) -> dict[str, _Any]:
     """Modes of the linearised full car: ``label`` (list of str), ``freq_hz`` and
-    ``damping_ratio`` (arrays), lowest first."""
+    ``damping_ratio`` (arrays), lowest first; ``damped=True``: the eigenvalues
+    of the damped state matrix, with ``damped_freq_hz``, ``re``, ``im`` too."""
 
 def vehicle_params(preset: str = "sedan") -> dict[str, _Any]:
     """A car preset as a dict with the TOML's structure (``vehicle params``)."""

@@ -181,3 +181,66 @@ def test_bad_input_is_named() -> None:
         envsim.vehicle_simulate((x, z, z), preset="sedan", speed=0.0)
     with pytest.raises(envsim.EnvsimError, match="suv"):
         envsim.vehicle_params("van")
+
+
+def test_pitch_roll_accelerations_and_points() -> None:
+    # bumps at different places left and right: pitch and roll move
+    x = np.arange(6000) * 0.002
+    zl = np.where((x > 4) & (x < 4.6), 0.01 * (1 - np.cos(2 * np.pi * (x - 4) / 0.6)), 0.0)
+    zr = np.where((x > 5) & (x < 5.8), 0.01 * (1 - np.cos(2 * np.pi * (x - 5) / 0.8)), 0.0)
+    p = envsim.vehicle_params("sedan")
+    a, t = p["body"]["a"], p["body"]["track_front"]
+    pts = {"cg": (0.0, 0.0), "front_left": (a, t / 2), "floor": (-0.2, 0.37)}
+    d = envsim.vehicle_simulate((x, zl, zr), preset="sedan", speed=20.0, model="scp", points=pts)
+    keys = list(d)
+    assert keys[keys.index("a_body") : keys.index("a_seat")] == ["a_body", "theta_dd", "phi_dd"]
+    assert keys[-6:] == ["z_cg", "a_cg", "z_front_left", "a_front_left", "z_floor", "a_floor"]
+    np.testing.assert_array_equal(d["a_cg"], d["a_body"])
+    np.testing.assert_array_equal(d["z_cg"], d["z_body"])
+    for name, (px, py) in pts.items():
+        np.testing.assert_allclose(
+            d[f"a_{name}"], d["a_body"] + px * d["theta_dd"] + py * d["phi_dd"], rtol=0, atol=1e-12
+        )
+        np.testing.assert_allclose(d[f"z_{name}"], d["z_body"] + px * d["theta"] + py * d["phi"], rtol=0, atol=1e-15)
+    # the accelerations are the second differences of the angles (dt = 1e-4 s)
+    dt = d["t"][1] - d["t"][0]
+    for ang, acc in [("theta", "theta_dd"), ("phi", "phi_dd")]:
+        q = d[ang]
+        fd = (q[2:] - 2 * q[1:-1] + q[:-2]) / dt**2
+        peak = np.abs(fd).max()
+        assert peak > 0.1, ang
+        assert np.abs(fd - d[acc][1:-1]).max() <= 1e-3 * peak, ang
+    # without points: the same columns and values, none added
+    plain = envsim.vehicle_simulate((x, zl, zr), preset="sedan", speed=20.0, model="scp")
+    assert list(plain) == keys[:-6]
+    for k in plain:
+        np.testing.assert_array_equal(plain[k], d[k])
+    # names are checked by the car; the binding names the keyword
+    for bad, match in [
+        ({"Floor": (0.0, 0.0)}, 'points point "Floor"'),
+        ({"seat": (0.0, 0.0)}, "is taken"),
+        ({"p": (float("nan"), 0.0)}, "points.p.x"),
+        ({"p": (1.0,)}, r"points\[\"p\"\]: expected \(x, y\)"),
+    ]:
+        with pytest.raises(envsim.EnvsimError, match=match):
+            envsim.vehicle_simulate((x, zl, zr), preset="sedan", speed=20.0, points=bad)
+
+
+def test_cli_points_and_damped_modes_equal_python(tmp_path: Path) -> None:
+    cli = cli_csv(
+        "vehicle", "simulate", str(BELGIAN), "--preset", "sedan", "--speed", "10",
+        "--point", "floor:-0.2:0.37",
+    )
+    py = envsim.vehicle_simulate(BELGIAN, preset="sedan", speed=10.0, points={"floor": (-0.2, 0.37)})
+    assert set(cli) == set(py)
+    for k in ["a_floor", "theta_dd", "phi_dd"]:
+        np.testing.assert_allclose(cli[k], py[k], rtol=1e-12, atol=1e-12)
+    import json
+
+    out = subprocess.run([exe(), "vehicle", "modes", "--preset", "suv", "--damped", "--json"],
+                         capture_output=True, check=True, text=True).stdout
+    doc = json.loads(out)
+    m = envsim.vehicle_modes(preset="suv", damped=True)
+    assert [r["label"] for r in doc["modes"]] == m["label"]
+    for k in ["freq_hz", "damped_freq_hz", "damping_ratio", "re", "im"]:
+        np.testing.assert_allclose([r[k] for r in doc["modes"]], m[k], rtol=1e-14)

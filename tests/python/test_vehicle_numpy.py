@@ -286,3 +286,32 @@ def test_damped_modes_are_the_eigenvalues_of_the_numpy_state_matrix(runner, mf_t
     labels = [r[0] for r in rows]
     assert labels[:2] == ["bounce", "pitch"]
     assert sorted(labels) == sorted(r[6] for r in rows)
+
+
+@pytest.mark.parametrize("params,layout", [("sedan", "full"), ("suv", "full"), ("mf", "full")])
+def test_python_damped_modes_are_scipy_eig_of_the_numpy_state_matrix(mf_toml, params, layout):
+    """``envsim.vehicle_modes(damped=True)`` against scipy.linalg.eig of the
+    state matrix of the car written out in benches/vehicle_numpy.py."""
+    import scipy.linalg
+
+    import envsim
+
+    pa = params_arg(params, mf_toml)
+    kw = {"params": pa} if params == "mf" else {"preset": pa}
+    m = envsim.vehicle_modes(**kw, damped=True)
+    car = vn.Car(pa, layout)
+    lam = scipy.linalg.eig(car.jacobian(), right=False)
+    lam = lam[lam.imag >= 0]  # one of each conjugate pair (all modes here oscillate)
+    lam = lam[np.argsort(np.abs(lam))]
+    assert len(m["label"]) == len(lam) == car.n
+    w = np.abs(lam)
+    np.testing.assert_allclose(m["freq_hz"], w / (2 * np.pi), rtol=1e-7)
+    np.testing.assert_allclose(m["damped_freq_hz"], lam.imag / (2 * np.pi), rtol=1e-7)
+    np.testing.assert_allclose(m["damping_ratio"], -lam.real / w, rtol=1e-6)
+    np.testing.assert_allclose(m["re"], lam.real, rtol=1e-6)
+    np.testing.assert_allclose(m["im"], lam.imag, rtol=1e-7)
+    assert m["label"][:2] == ["bounce", "pitch"]
+    # the undamped call gives the undamped modes: other frequencies
+    u = envsim.vehicle_modes(**kw)
+    assert sorted(u["label"]) == sorted(m["label"])
+    assert not np.allclose(u["freq_hz"], m["freq_hz"], rtol=1e-9)

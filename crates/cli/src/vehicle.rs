@@ -35,9 +35,9 @@ Examples:
   envsim vehicle simulate examples/data/belgian_block.crg --preset sedan \\
     --speed 10 --tir examples/data/tno_205_60r15.tir | envsim rainflow - \\
     --column fz_fl
-  envsim vehicle simulate examples/data/belgian_block.crg --preset sedan \\
-    --speed 10 --point driver_floor:-0.2:0.37 | envsim comfort - \\
-    --column a_driver_floor
+  envsim road iso8608 --class D --tracks 2 --track-width 1.55 --length 100 \\
+    --dx 0.02 --seed 1 | envsim vehicle simulate - --preset sedan --speed 20 \\
+    --point driver_floor:-0.2:0.37 | envsim comfort - --column a_driver_floor
 
 Road: a .crg grid (wheels at v +- T/2, each path enveloped with --model
 scp|rwf|dec along it, or dec3d across the tyre width) or a CSV with
