@@ -109,3 +109,53 @@ fn points_are_refused_by_the_field_or_the_file() {
     assert!(e.to_string().contains("twice"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn two_tracks_run_the_rear_envelopes_once_with_the_same_result() {
+    // scp and rwf: the rear wheels' envelopes are the front ones', so a run
+    // on two tracks feeds the front filters' output to the rear queues; the
+    // same heights pushed as four paths (every filter run) give the same
+    // rows bit for bit, as does a run that switches from tracks to paths.
+    let (l, r) = tracks();
+    for model in [
+        envsim::envelope::ModelKind::Scp,
+        envsim::envelope::ModelKind::Rwf,
+        envsim::envelope::ModelKind::Dec,
+    ] {
+        let car = VehicleSpec {
+            sim: SimulationSpec {
+                envelope: Some(envsim::envelope::EnvelopeSpec::new(model)),
+                ..spec(Vec::new()).sim
+            },
+            ..spec(Vec::new())
+        }
+        .resolve()
+        .unwrap();
+        let rows = |switch: Option<usize>| {
+            let mut run = car.tracks_run(0.01, 0.0).unwrap();
+            let mut out = Vec::new();
+            for i in 0..l.len() {
+                let x = i as f64 * 0.01;
+                let row = match switch {
+                    Some(k) if i >= k => run.push_paths(x, [l[i], r[i], l[i], r[i]]),
+                    _ => run.push_tracks(x, l[i], r[i]),
+                };
+                out.extend(row.unwrap());
+            }
+            out.extend(run.finish().unwrap());
+            out
+        };
+        let tracks_only = rows(None);
+        assert_eq!(tracks_only.len(), l.len() - 270, "{model:?}");
+        for switch in [0, 1, 700] {
+            let other = rows(Some(switch));
+            let first_diff = other.iter().zip(&tracks_only).position(|(a, b)| a != b);
+            assert!(
+                other.len() == tracks_only.len() && first_diff.is_none(),
+                "{model:?} switch at {switch}: rows differ from {first_diff:?}"
+            );
+        }
+        let peak = tracks_only.iter().fold(0.0f64, |m, r| m.max(r.w[2].abs()));
+        assert!(peak > 0.01, "the rear wheels see the bumps: {peak}");
+    }
+}

@@ -40,7 +40,7 @@ impl CarResolved {
         }
         let mut run = self.tracks_run(dx, x0)?;
         self.enough(&run, left.len(), dx)?;
-        let mut out = Columns::new(self.column_names());
+        let mut out = Columns::new(self.column_names(), left.len());
         for (i, (l, r)) in left.iter().zip(right).enumerate() {
             if let Some(row) = run.push_tracks(x0 + i as f64 * dx, *l, *r)? {
                 out.put(&row);
@@ -77,7 +77,7 @@ impl CarResolved {
         let dx = x[1] - x[0];
         let mut run = self.tracks_run(dx, x[0])?;
         self.enough(&run, x.len(), dx)?;
-        let mut out = Columns::new(self.column_names());
+        let mut out = Columns::new(self.column_names(), x.len());
         for i in 0..x.len() {
             if let Some(row) = run.push_tracks(x[i], left[i], right[i])? {
                 out.put(&row);
@@ -108,7 +108,7 @@ impl CarResolved {
     /// it, or `dec3d` across each tyre's width on the grid rows. A path off
     /// the grid is [`Error::OffGrid`].
     pub fn run_crg(&self, road: &CrgRoad) -> Result<Output, Error> {
-        let mut out = Columns::new(self.column_names());
+        let mut out = Columns::new(self.column_names(), road.u().len());
         self.run_crg_each(road, |row| {
             out.put(row);
             Ok::<(), Error>(())

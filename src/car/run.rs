@@ -49,6 +49,11 @@ pub struct CarRun {
     path_names: [&'static str; 4],
     /// The named body points `(x, y)`.
     points: Vec<(f64, f64)>,
+    /// While the rear wheels' envelopes are the front ones' (the same 2-D
+    /// model with the same parameters) and every push has been two tracks (the rear paths' heights the
+    /// front ones'), the rear filters are not run: the front filters'
+    /// outputs go to both queues ([`CarRun::push_tracks`]).
+    mirrored: bool,
 }
 
 /// One row of the car: the vehicle's row, the front axle's `x` and the
@@ -157,6 +162,9 @@ impl CarResolved {
     }
 
     fn build(&self, filters: Vec<PathFilter>, dx: f64, x0: f64) -> Result<CarRun, Error> {
+        let rear_is_front = matches!(filters[0], PathFilter::Line(_))
+            && self.wheel_envelope(0) == self.wheel_envelope(2)
+            && self.wheel_envelope(1) == self.wheel_envelope(3);
         if !(dx.is_finite() && dx > 0.0) {
             return super::field("dx", format!("must be a finite number > 0, got {dx:?}"));
         }
@@ -203,6 +211,7 @@ impl CarResolved {
                 .iter()
                 .map(|p| (p.x, p.y))
                 .collect(),
+            mirrored: rear_is_front,
         })
     }
 }
@@ -217,6 +226,19 @@ impl CarRun {
     /// Pushes the raw heights of the four wheel paths at `x`
     /// (`fl, fr, rl, rr`, each path at the same `x`).
     pub fn push_paths(&mut self, x: f64, z: [f64; 4]) -> Result<Option<CarRow>, Error> {
+        if self.mirrored {
+            // the rear filters take up the front ones' state (their inputs
+            // have been the same so far)
+            self.mirrored = false;
+            if self.pushed > 0 {
+                self.filters[2] = self.filters[0].clone();
+                self.filters[3] = self.filters[1].clone();
+            }
+        }
+        self.push_heights(x, z)
+    }
+
+    fn push_heights(&mut self, x: f64, z: [f64; 4]) -> Result<Option<CarRow>, Error> {
         self.check_x(x)?;
         for (i, zi) in z.iter().enumerate() {
             if !zi.is_finite() {
@@ -227,7 +249,8 @@ impl CarRun {
                 });
             }
         }
-        for i in 0..4 {
+        let own = if self.mirrored { 2 } else { 4 };
+        for i in 0..own {
             let out = match &mut self.filters[i] {
                 PathFilter::Line(s) => s.push(z[i])?,
                 PathFilter::Lanes(_) => {
@@ -236,6 +259,9 @@ impl CarRun {
             };
             if let Some((w, beta)) = out {
                 self.queues[i].push_back(RoadSample { w, beta });
+                if own == 2 {
+                    self.queues[i + 2].push_back(RoadSample { w, beta });
+                }
             }
         }
         self.pushed += 1;
@@ -246,7 +272,7 @@ impl CarRun {
     /// `rl`, the right one under `fr` and `rr`.
     pub fn push_tracks(&mut self, x: f64, left: f64, right: f64) -> Result<Option<CarRow>, Error> {
         self.path_names = ["z_left", "z_right", "z_left", "z_right"];
-        self.push_paths(x, [left, right, left, right])
+        self.push_heights(x, [left, right, left, right])
     }
 
     /// Pushes the grid row (heights at the run's `v`) at `u`.
@@ -279,7 +305,8 @@ impl CarRun {
 
     /// Ends the road: the rows of the samples still in the envelopes' windows.
     pub fn finish(&mut self) -> Result<Vec<CarRow>, Error> {
-        for i in 0..4 {
+        let own = if self.mirrored { 2 } else { 4 };
+        for i in 0..own {
             let rest: Vec<RoadSample> = match &mut self.filters[i] {
                 PathFilter::Line(s) => s
                     .finish()
@@ -295,6 +322,9 @@ impl CarRun {
                     })
                     .collect(),
             };
+            if own == 2 {
+                self.queues[i + 2].extend(rest.iter().copied());
+            }
             self.queues[i].extend(rest);
         }
         let mut rows = Vec::new();
@@ -412,10 +442,13 @@ pub(crate) struct Columns {
 }
 
 impl Columns {
-    pub(crate) fn new(names: Vec<String>) -> Self {
+    /// Columns `names` for about `rows` rows (reserved at once: growing 30
+    /// long columns row by row was a fifth of a run's time).
+    pub(crate) fn new(names: Vec<String>, rows: usize) -> Self {
+        let columns = (0..names.len()).map(|_| Vec::with_capacity(rows)).collect();
         Columns {
             names,
-            columns: Vec::new(),
+            columns,
             buf: Vec::new(),
         }
     }
@@ -423,21 +456,16 @@ impl Columns {
     pub(crate) fn put(&mut self, row: &CarRow) {
         self.buf.clear();
         row.write_values(&mut self.buf);
-        if self.columns.is_empty() {
-            self.columns = vec![Vec::new(); self.buf.len()];
-        }
+        debug_assert_eq!(self.buf.len(), self.columns.len());
         for (c, v) in self.columns.iter_mut().zip(&self.buf) {
             c.push(*v);
         }
     }
 
     pub(crate) fn output(self) -> Output {
-        let names = self.names;
-        let columns = if self.columns.is_empty() {
-            vec![Vec::new(); names.len()]
-        } else {
-            self.columns
-        };
-        Output { names, columns }
+        Output {
+            names: self.names,
+            columns: self.columns,
+        }
     }
 }
