@@ -69,7 +69,7 @@ pub enum Value {
 }
 
 impl Value {
-    fn kind(&self) -> Kind {
+    pub(crate) fn kind(&self) -> Kind {
         match self {
             Value::Real(_) => Kind::Real,
             Value::Integer(_) => Kind::Integer,
@@ -171,7 +171,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         None,
         Start::String("rk4"),
-        "integrator of the belt states: rk4",
+        "integrator of the belt states: rk4 or implicit (trapezoidal)",
     ),
     v(
         "in_plane",
@@ -179,7 +179,7 @@ pub const VARIABLES: &[Variable] = &[
         Parameter,
         None,
         Start::Boolean(false),
-        "the in-plane ring (false: the vertical ring)",
+        "the in-plane ring: fx, my, omega (false: the vertical ring)",
     ),
     v(
         "x",
@@ -195,7 +195,7 @@ pub const VARIABLES: &[Variable] = &[
         Input,
         Some("m/s"),
         Start::Real(0.0),
-        "wheel centre forward velocity",
+        "wheel centre forward velocity (the in-plane ring's speed V: >= 0, read each step)",
     ),
     v(
         "z",
@@ -219,7 +219,7 @@ pub const VARIABLES: &[Variable] = &[
         Input,
         Some("rad/s"),
         Start::Real(0.0),
-        "wheel spin rate (used by the in-plane ring only)",
+        "spin rate of the rim, positive rolling forward (drives the in-plane ring's rim; the vertical ring does not read it)",
     ),
     v(
         "fz",
@@ -227,7 +227,7 @@ pub const VARIABLES: &[Variable] = &[
         Output,
         Some("N"),
         Start::Computed,
-        "vertical force of the tyre on the wheel centre (up)",
+        "vertical force of the tyre on the wheel centre, up (a fixed-axle run's f_axle)",
     ),
     v(
         "fx",
@@ -235,7 +235,7 @@ pub const VARIABLES: &[Variable] = &[
         Output,
         Some("N"),
         Start::Computed,
-        "longitudinal force of the tyre on the wheel centre (forward; 0 for the vertical ring)",
+        "longitudinal force of the tyre on the wheel centre, forward (the in-plane run's f_axle_x; 0 for the vertical ring)",
     ),
     v(
         "my",
@@ -243,7 +243,7 @@ pub const VARIABLES: &[Variable] = &[
         Output,
         Some("N.m"),
         Start::Computed,
-        "spin moment on the wheel centre (0 for the vertical ring)",
+        "spin moment of the tyre on the rim, positive spinning it forward (the sidewall's wind-up torque; 0 for the vertical ring)",
     ),
     v(
         "w",
@@ -285,6 +285,14 @@ pub const VARIABLES: &[Variable] = &[
         Start::Computed,
         "static ride height: the wheel centre height at rest at the initial x",
     ),
+    v(
+        "omega_free",
+        Real,
+        Calc,
+        Some("rad/s"),
+        Start::Computed,
+        "free-rolling spin rate at the initial x and vx (in-plane ring; 0 for the vertical ring)",
+    ),
 ];
 
 /// The value reference of `name` in [`VARIABLES`] (a compile-time constant).
@@ -305,6 +313,25 @@ pub const fn index(name: &str) -> usize {
         i += 1;
     }
     panic!("no such variable")
+}
+
+/// The variable table as Markdown (docs/fmu.md's "Interface" table, a
+/// test keeps the page equal to it): name, causality, type and unit, what it is.
+pub fn markdown_table() -> String {
+    let mut out = String::from("| name | causality | type, unit | meaning |\n|---|---|---|---|\n");
+    for v in VARIABLES {
+        let ty = match v.unit {
+            Some(u) => format!("{}, {u}", v.kind.name()),
+            None => v.kind.name().to_string(),
+        };
+        out.push_str(&format!(
+            "| `{}` | {} | {ty} | {} |\n",
+            v.name,
+            v.causality.name(),
+            v.description
+        ));
+    }
+    out
 }
 
 /// The model identifier: the binary is `binaries/linux64/envsim_fmu.so`.
@@ -413,7 +440,7 @@ pub fn model_description(starts: &[(&str, Value)]) -> Result<String, Error> {
     x.push_str(&format!(
         "  <CoSimulation modelIdentifier=\"{MODEL_IDENTIFIER}\" \
          canHandleVariableCommunicationStepSize=\"true\" canGetAndSetFMUstate=\"true\" \
-         canSerializeFMUstate=\"false\" providesDirectionalDerivative=\"false\"/>\n"
+         canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\"/>\n"
     ));
     x.push_str("  <UnitDefinitions>\n");
     for (name, base) in UNITS {
