@@ -11,8 +11,8 @@
 //! dynamic part (`fz − F_static`) of each wheel load; the damage of the
 //! front-left knuckle from `fz_fl`, counted as the fatigue section counts
 //! ([`super::fatigue`]: four-point rainflow, the residue as half cycles, the
-//! unit elementary Basquin curve of slopes [`SLOPES`], the DEL at
-//! [`N_REF`]); the seat's `a_w` (Wk, [`envsim_comfort`]); and whether the
+//! unit elementary Basquin curve of slopes [`SLOPES`](super::fatigue::SLOPES), the DEL at
+//! [`N_REF`](super::fatigue::N_REF)); the seat's `a_w` (Wk, [`envsim_comfort`]); and whether the
 //! run is inside the model ([`super::physics::in_range`] on the largest
 //! deflection and the largest time in the air of the four wheels).
 //!
@@ -27,15 +27,11 @@ use std::fmt;
 
 use envsim_comfort::{Comfort, Weighting};
 use envsim_envelope::{EnvelopeSpec, ModelKind};
-use envsim_fatigue::{
-    DamageModel, Knee, MeanCorrection, Options, SnCurve, damage, damage_equivalent_load, rainflow,
-};
 use envsim_ringmodel::{Integrator, Output};
 use envsim_road::{Iso8608Params, IsoClass, tracks::generate_tracks};
 
 use super::config::{StudyConfig, StudyIntegrator};
 use super::engine::{MODELS, model_kind};
-use super::fatigue::{N_REF, SLOPES};
 use super::verdicts::{AGREEMENT, Verdict, interval, judge};
 use super::{Error, belgian, par, physics};
 use crate::car::{CarSource, VehicleSpec};
@@ -86,9 +82,9 @@ pub struct CarMetrics {
     pub peak: [f64; 4],
     /// R.m.s. of `fz − F_static`, per wheel, N.
     pub rms_dyn: [f64; 4],
-    /// Front-left knuckle damage on the unit curve, per slope of [`SLOPES`].
+    /// Front-left knuckle damage on the unit curve, per slope of [`SLOPES`](super::fatigue::SLOPES).
     pub damage: [f64; 2],
-    /// Its damage-equivalent load (a range of `fz_fl`, N) at [`N_REF`].
+    /// Its damage-equivalent load (a range of `fz_fl`, N) at [`N_REF`](super::fatigue::N_REF).
     pub del: [f64; 2],
     /// The seat's Wk-weighted r.m.s. acceleration, m/s².
     pub a_w: f64,
@@ -244,20 +240,10 @@ pub fn tau(samples: usize, fs: f64) -> f64 {
     f64::min(1.0, samples as f64 / fs)
 }
 
-/// The damage (per slope of [`SLOPES`], unit elementary curve) and the DEL
-/// at [`N_REF`] of the load history `fz`.
+/// The damage (per slope of [`SLOPES`](super::fatigue::SLOPES), unit elementary curve) and the DEL
+/// at [`N_REF`](super::fatigue::N_REF) of the load history `fz`.
 fn knuckle(fz: &[f64]) -> Result<([f64; 2], [f64; 2]), Error> {
-    let cycles = rainflow(fz, &Options::default())?;
-    let (mut d, mut l) = ([0.0; 2], [0.0; 2]);
-    for (j, &k) in SLOPES.iter().enumerate() {
-        let model = DamageModel {
-            curve: SnCurve::new(k, 1.0, 1.0, Knee::Elementary)?,
-            mean_correction: MeanCorrection::None,
-        };
-        d[j] = damage(&cycles, &model)?;
-        l[j] = damage_equivalent_load(&cycles, k, N_REF)?;
-    }
-    Ok((d, l))
+    super::fatigue::damage_and_del(fz)
 }
 
 /// The static wheel loads of a resolved car, N.

@@ -9,8 +9,8 @@
 //! envelopes does not depend on `S_D` or `N_D`: `D ∝ Σ n S_aᵏ`.
 
 use envsim_fatigue::{
-    DamageModel, Knee, MeanCorrection, Options, SnCurve, damage, damage_equivalent_load,
-    load_spectrum, rainflow,
+    DamageModel, DelSum, Knee, MeanCorrection, Options, SnCurve, damage, damage_equivalent_load,
+    load_spectrum, rainflow, signal_damage,
 };
 use envsim_ringmodel::SimOptions;
 use envsim_road::{Iso8608Params, IsoClass, iso8608};
@@ -78,6 +78,21 @@ pub fn unit_curves() -> [DamageModel; 2] {
         curve: SnCurve::new(k, 1.0, 1.0, Knee::Elementary).expect("constant slopes are valid"),
         mean_correction: MeanCorrection::None,
     })
+}
+
+/// The damage on [`unit_curves`] and the DEL at [`N_REF`] of `x`, for each
+/// of [`SLOPES`] (one pass per slope, no cycle list): the one counting of the
+/// study's fatigue numbers (ISO rows, measured roads, the car's knuckle).
+pub(crate) fn damage_and_del(x: &[f64]) -> Result<([f64; 2], [f64; 2]), Error> {
+    let curves = unit_curves();
+    let opts = Options::default();
+    let (mut damage, mut del) = ([0.0; 2], [0.0; 2]);
+    for (j, &k) in SLOPES.iter().enumerate() {
+        let s = signal_damage(x, &opts, Some(&curves[j]), Some(DelSum::new(k, N_REF)?))?;
+        damage[j] = s.damage;
+        del[j] = s.del.unwrap_or(0.0);
+    }
+    Ok((damage, del))
 }
 
 /// Runs the fatigue section.

@@ -11,12 +11,10 @@
 
 use std::fmt::Write as _;
 
-use envsim_fatigue::{DelSum, Options, signal_damage};
-
 use super::Error;
 use super::belgian::{self, Belgian};
 use super::cleat::Cleat;
-use super::fatigue::{N_REF, SLOPES, unit_curves};
+use super::fatigue::SLOPES;
 use super::physics::MAX_AIRBORNE;
 use super::table::{Table, format_sig};
 
@@ -33,7 +31,7 @@ pub struct MeasuredRun {
     pub signal: &'static str,
     /// Damage `Σ n S_aᵏ` on the unit curve, for each of [`SLOPES`].
     pub damage: [f64; 2],
-    /// Damage-equivalent load (a range of the force, N) for `m = k` and [`N_REF`].
+    /// Damage-equivalent load (a range of the force, N) for `m = k` and [`N_REF`](super::fatigue::N_REF).
     pub del: [f64; 2],
     /// Fraction of the samples with the tyre in the air (`fz ≤ 0`).
     pub airborne: f64,
@@ -50,19 +48,6 @@ impl MeasuredRun {
     }
 }
 
-/// The damage and DEL of `x` for each of [`SLOPES`].
-fn count(x: &[f64]) -> Result<([f64; 2], [f64; 2]), Error> {
-    let curves = unit_curves();
-    let opts = Options::default();
-    let (mut damage, mut del) = ([0.0; 2], [0.0; 2]);
-    for (j, &k) in SLOPES.iter().enumerate() {
-        let s = signal_damage(x, &opts, Some(&curves[j]), Some(DelSum::new(k, N_REF)?))?;
-        damage[j] = s.damage;
-        del[j] = s.del.unwrap_or(0.0);
-    }
-    Ok((damage, del))
-}
-
 /// The name of a cleat road.
 fn cleat_name(height: f64, length: f64) -> String {
     format!("cleat_{:.0}x{:.0}mm", 1e3 * height, 1e3 * length)
@@ -72,7 +57,7 @@ fn cleat_name(height: f64, length: f64) -> String {
 pub fn compute(b: &Belgian, c: &Cleat) -> Result<Vec<MeasuredRun>, Error> {
     let mut out = Vec::new();
     for r in &b.runs {
-        let (damage, del) = count(&r.f_axle)?;
+        let (damage, del) = super::fatigue::damage_and_del(&r.f_axle)?;
         out.push(MeasuredRun {
             road: "belgian_block".into(),
             speed: r.speed,
@@ -87,7 +72,7 @@ pub fn compute(b: &Belgian, c: &Cleat) -> Result<Vec<MeasuredRun>, Error> {
     for r in &c.runs {
         let airborne = r.fz.iter().filter(|&&f| f <= 0.0).count() as f64 / r.fz.len().max(1) as f64;
         for (signal, x) in [("fz", &r.fz), ("fx", &r.fx)] {
-            let (damage, del) = count(x)?;
+            let (damage, del) = super::fatigue::damage_and_del(x)?;
             out.push(MeasuredRun {
                 road: cleat_name(r.height, r.length),
                 speed: r.speed,
