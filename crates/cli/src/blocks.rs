@@ -1,6 +1,7 @@
-//! `envsim filter --threads N` (N > 1, and N = 1 for a regular file with a
-//! kernel, RWF or DEC): the profile in blocks, filtered in parallel, written
-//! in order (one thread: in turn).
+//! `envsim filter --threads N` (N > 1, and N = 1 for a regular file): the
+//! profile in blocks, filtered in parallel, written in order (one thread: in
+//! turn, on this thread, in pieces that stay in the core's cache:
+//! `Batches::next_serial`).
 //!
 //! A regular CSV file is read in byte blocks parsed on the rayon pool
 //! (`io::blockread`: the serial reader's lines, checks and first error); other

@@ -145,8 +145,9 @@ pub fn run(args: FilterArgs) -> Result<()> {
         &["x", "z", "w", "beta"],
     )?;
     // By default all cores for a regular file; a pipe or terminal streams
-    // row by row, so that rows leave as soon as they are known. A plot needs
-    // the columns, which the row-by-row stream collects.
+    // (SCP row by row, RWF and DEC a block of rows at a time), so that rows
+    // leave soon after they are known. A plot needs the columns, which the
+    // stream collects.
     let input_is_file =
         args.road.input != "-" && std::fs::metadata(&args.road.input).is_ok_and(|m| m.is_file());
     let threads = match args.threads {
