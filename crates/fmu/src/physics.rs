@@ -53,6 +53,9 @@ fn band_limit(model: &InPlaneModel, b: i32) -> Result<f64, Error> {
 }
 
 /// The ring and its cached stepper.
+// One per instance, built once and never moved in the stepping loop: the
+// size difference of the variants costs nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub(crate) enum Ring {
     /// The vertical chain (its contact law at the initial speed).
@@ -193,7 +196,7 @@ impl Physics {
             stepper,
         } = &mut self.ring
         {
-            if !(d.vx >= 0.0) {
+            if d.vx < 0.0 {
                 return Err(Error::Parameter {
                     name: "vx",
                     reason: format!("= {:?}: the in-plane ring rolls forward (vx >= 0)", d.vx),

@@ -290,6 +290,7 @@ mod tests {
         ] {
             let rk4 = orders(run, Integrator::Rk4, &[8, 16, 32]);
             let imp = orders(run, Integrator::Implicit, &[8, 16, 32, 64]);
+            eprintln!("{name}: observed orders rk4 {rk4:?}, trapezoidal {imp:?}");
             assert!(
                 rk4.iter().all(|p| (3.5..4.5).contains(p)),
                 "{name} rk4: {rk4:?}"
