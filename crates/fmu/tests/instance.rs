@@ -378,3 +378,55 @@ fn dec3d_on_the_grid_equals_the_grid_run() {
     let e = init_err(&[("model", Value::String("dec3d".into()))]).to_string();
     assert!(e.starts_with("model: "), "{e}");
 }
+
+/// The vertical contact law keeps the speed `|vx|` of initialisation (its
+/// static compression is the reference of the states and of `z_static`):
+/// on a flat road a tyre whose stiffness grows with speed (`Q_V2`) stays in
+/// its static equilibrium when the host then drives it faster, and a tyre
+/// initialised at the higher speed rides at another height.
+#[test]
+fn the_contact_law_keeps_the_speed_of_initialisation() {
+    let dir = tempfile::tempdir().unwrap();
+    let tir = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/data/tno_205_60r15.tir"
+    ))
+    .unwrap();
+    let at = tir.find("Q_V1").unwrap();
+    let tir = format!("{}Q_V2 = 0.04\n{}", &tir[..at], &tir[at..]);
+    let tir_path = dir.path().join("qv2.tir");
+    std::fs::write(&tir_path, tir).unwrap();
+    let road = dir.path().join("flat.csv");
+    let rows: String = (0..=4000)
+        .map(|i| format!("{:?},0.0\n", i as f64 * 0.01))
+        .collect();
+    std::fs::write(&road, format!("x,z\n{rows}")).unwrap();
+    let start = |vx: f64| {
+        let mut f = Instance::new(None);
+        f.set(vr("road"), Value::String(road.to_str().unwrap().into()))
+            .unwrap();
+        f.set(vr("tyre"), Value::String(tir_path.to_str().unwrap().into()))
+            .unwrap();
+        f.set(vr("vx"), Value::Real(vx)).unwrap();
+        f.enter_initialization().unwrap();
+        f.exit_initialization().unwrap();
+        let z0 = real(&mut f, "z_static");
+        f.set(vr("z"), Value::Real(z0)).unwrap();
+        (f, z0)
+    };
+    let (mut slow, z_slow) = start(5.0);
+    let (_, z_fast) = start(30.0);
+    assert!(
+        (z_slow - z_fast).abs() > 1e-5,
+        "Q_V2 acts: {z_slow} vs {z_fast}"
+    );
+    let f0 = real(&mut slow, "fz");
+    let h = 1e-3;
+    for k in 0..200 {
+        slow.set(vr("x"), Value::Real(k as f64 * h * 30.0)).unwrap();
+        slow.set(vr("vx"), Value::Real(30.0)).unwrap();
+        slow.do_step(k as f64 * h, h).unwrap();
+        let fz = real(&mut slow, "fz");
+        assert!((fz - f0).abs() <= 1e-9 * f0, "step {k}: {fz} vs {f0}");
+    }
+}
