@@ -77,6 +77,8 @@ compare: wheel
 	ENVSIM_BIN=$(CURDIR)/target/release/envsim $(VPY) benches/fatigue_compare.py
 	$(VPY) benches/comfort_scipy.py
 	$(CARGO) build --release --locked -p envsim-vehicle --example vehicle_run && $(VPY) benches/vehicle_scipy.py
+	# the FMU: fmi2DoStep per 1 ms step from a native host (crates/fmu/benches/host.rs), targets printed
+	$(CARGO) bench --locked -p envsim-fmu --bench host
 
 study:
 	$(CARGO) run --release --locked --bin envsim -- study --out docs/study

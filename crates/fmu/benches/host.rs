@@ -176,8 +176,14 @@ fn main() {
         ),
     ];
     for (name, setup, vary) in rows {
+        // issue 22's target is the vertical ring's
+        let target = if setup.in_plane || setup.implicit {
+            ""
+        } else {
+            " [target <= 2 us]"
+        };
         println!(
-            "road.csv, V = 20 m/s, 1 ms communication steps, {name}: {:.3} us per step (best of 5 runs of 999 steps)",
+            "road.csv, V = 20 m/s, 1 ms communication steps, {name}: {:.3} us per step (best of 5 runs of 999 steps){target}",
             per_step(setup, vary) * 1e6
         );
     }
@@ -187,7 +193,7 @@ fn main() {
     let (s, fz) = run(c, z0, 0.0, 730.0, 1.0, h, 9999, false);
     assert!(fz.is_finite());
     println!(
-        "belgian_block.crg, V = 1 m/s, 10 s in 1 ms steps: {:.4} s wall, {:.0}x faster than real time ({:.3} us per step)",
+        "belgian_block.crg, V = 1 m/s, 10 s in 1 ms steps: {:.4} s wall, {:.0}x faster than real time [target >= 1000x] ({:.3} us per step)",
         s,
         10.0 / s,
         s / 9999.0 * 1e6
