@@ -270,3 +270,66 @@ fn file_text_in_errors_is_escaped_and_short() {
     .to_string();
     assert!(!e.contains('\x1b') && e.contains(r"'\u{1b}KRBI'"), "{e}");
 }
+
+/// A KDBI/KRBI file of `grid_crg`'s shape whose cell `k` (row-major) is
+/// replaced by `value`, the header's `[REFERENCE_LINE]` lifted by `start_z`.
+fn patched(enc: Encoding, cells: &[(usize, f64)], start_z: Option<f64>) -> Vec<u8> {
+    let b = grid_crg(enc);
+    let w: usize = if enc.double { 8 } else { 4 };
+    let data = b.len() - (12 * w).div_ceil(80) * 80;
+    let mut b = b;
+    for &(k, v) in cells {
+        let at = data + k * w;
+        if enc.double {
+            b[at..at + 8].copy_from_slice(&v.to_be_bytes());
+        } else {
+            b[at..at + 4].copy_from_slice(&(v as f32).to_be_bytes());
+        }
+    }
+    let Some(z) = start_z else { return b };
+    let (head, tail) = b.split_at(data);
+    let head = String::from_utf8(head.to_vec()).unwrap();
+    let key = "$ROAD_CRG\n";
+    assert!(head.contains(key), "{head}");
+    let mut out = head
+        .replacen(key, &format!("{key}REFERENCE_LINE_START_Z = {z:?}\n"), 1)
+        .into_bytes();
+    out.extend_from_slice(tail);
+    out
+}
+
+#[test]
+fn an_infinite_cell_behind_a_nan_and_an_overflowing_elevation_are_found() {
+    for enc in [Encoding::KRBI, Encoding::parse("KDBI").unwrap()] {
+        // Row 1 (cells 3..6): a NaN first, then -inf: the row is filled
+        // and its ±inf is still the one named.
+        let b = patched(enc, &[(3, f64::NAN), (5, f64::NEG_INFINITY)], None);
+        let e = read_crg(write("nan-inf.crg", &b)).unwrap_err().to_string();
+        assert!(
+            e.contains("cross section 1 (u = 0.1), long section 2 (v = 0.5) is -inf"),
+            "{}: {e}",
+            enc.name()
+        );
+        // A NaN row alone is filled, not refused.
+        let b = patched(enc, &[(3, f64::NAN), (4, f64::NAN)], None);
+        let r = read_crg(write("nan.crg", &b)).unwrap();
+        let z5 = if enc.double { 5e-3 } else { 5e-3f32 as f64 };
+        assert_eq!(&r.filled().unwrap()[3..6], &[z5; 3][..]);
+    }
+    // |z| + |reference z| overflows: named with the exact sum; a large
+    // reference z over small cells is accepted (f64 and f32 data).
+    let kdbi = Encoding::parse("KDBI").unwrap();
+    let b = patched(kdbi, &[(7, -1.5e308)], Some(1e308));
+    let e = read_crg(write("top.crg", &b)).unwrap_err();
+    assert!(matches!(e, Error::NotFinite { .. }), "{e}");
+    assert!(
+        e.to_string()
+            .contains("the largest elevation |z| + |reference z| + |banking·v|"),
+        "{e}"
+    );
+    for enc in [Encoding::KRBI, kdbi] {
+        let b = patched(enc, &[(3, f64::NAN)], Some(1.7e308));
+        let r = read_crg(write("lifted.crg", &b)).unwrap();
+        assert_eq!(r.nu(), 4, "{}", enc.name());
+    }
+}

@@ -31,10 +31,11 @@ pub(super) fn fill_all(z: &[f64], nv: usize) -> Vec<f64> {
 
 /// The largest |x| of `row`, NaN ignored (inf when a cell is ±inf): eight
 /// independent maxima, so the loop runs at the speed of the loads rather
-/// than of one chain of compares.
-fn max_abs(row: &[f64]) -> f64 {
+/// than of one chain of compares. Only needed when the reference line or the
+/// banking lifts the road (see [`Scan::max_abs`]).
+pub(super) fn max_abs(z: &[f64]) -> f64 {
     let mut acc = [0.0f64; 8];
-    let chunks = row.chunks_exact(8);
+    let chunks = z.chunks_exact(8);
     let tail = chunks.remainder();
     for c in chunks {
         for k in 0..8 {
@@ -49,6 +50,37 @@ fn max_abs(row: &[f64]) -> f64 {
     acc.iter().fold(0.0, |m, &a| if a > m { a } else { m })
 }
 
+/// Fills the NaN cells of one cross section in place like [`fill_row`] and
+/// returns, besides whether a cell is valid, the first ±inf cell: the test
+/// for NaN is the finiteness test (`!(|x| < inf)`, one compare for both), so
+/// the bound costs the fill nothing but the `abs`. Returns (any NaN, any
+/// valid cell, the first ±inf).
+fn fill_row_checked(row: &mut [f64]) -> (bool, bool, Option<usize>) {
+    let mut infinite = None;
+    let mut nan = row[0].is_nan();
+    if row[0].is_infinite() {
+        infinite = Some(0);
+    }
+    for k in 1..row.len() {
+        let x = row[k];
+        if !(x.abs() < f64::INFINITY) {
+            if x.is_nan() {
+                nan = true;
+                row[k] = row[k - 1];
+            } else if infinite.is_none() {
+                infinite = Some(k);
+            }
+        }
+    }
+    // After the forward pass only a leading run is NaN: it takes the first
+    // valid value, as the backward "keep last" pass would give it.
+    if nan && let Some(first) = row.iter().position(|x| !x.is_nan()) {
+        let v = row[first];
+        row[..first].fill(v);
+    }
+    (nan, !row[0].is_nan(), infinite)
+}
+
 /// What one pass over a grid finds.
 pub(super) struct Scan {
     /// Whether any cell is NaN.
@@ -57,46 +89,67 @@ pub(super) struct Scan {
     pub empty_row: Option<usize>,
     /// The first infinite cell (index into the grid) and its value.
     pub infinite: Option<(usize, f64)>,
-    /// The largest |z| of the finite cells (0 when there is none).
+    /// An upper bound of the largest |z| of the finite cells: `f32::MAX`
+    /// when every value is an f32, `f64::MAX` otherwise (every cell is
+    /// finite once `infinite` is `None`). The exact maximum ([`max_abs`]) is
+    /// needed only when this bound plus the reference line overflows.
     pub max_abs: f64,
     /// The filled grid as f32, when `single` says the values may be f32 and
     /// every one is.
     pub filled32: Option<Vec<f32>>,
+    /// The filled grid as f64, for double-precision data with NaN cells
+    /// (made here rather than by a second fill pass).
+    pub filled64: Option<Vec<f64>>,
 }
 
-/// Scans `z` (`nv` cells per cross section) once: NaN cells, empty cross
-/// sections, and the filled grid as f32 if exact. A cross section without NaN
-/// is converted as it is; one with NaN is filled in a scratch row first.
+/// Scans `z` (`nv` cells per cross section) once: NaN and ±inf cells, empty
+/// cross sections, and the filled grid as f32 if exact (as f64 for double
+/// data with NaN). A cross section with only finite cells is converted as it
+/// is; one with NaN is filled in a scratch row first.
 pub(super) fn scan(z: &[f64], nv: usize, single: Single) -> Scan {
     let mut s = Scan {
         has_nan: false,
         empty_row: None,
         infinite: None,
-        max_abs: 0.0,
+        max_abs: if single == Single::No {
+            f64::MAX
+        } else {
+            f32::MAX as f64
+        },
         filled32: (single != Single::No).then(|| Vec::with_capacity(z.len())),
+        filled64: None,
     };
     let mut exact = true;
     let mut scratch = vec![0.0; nv];
     for (i, row) in z.chunks_exact(nv).enumerate() {
-        // The largest |z| (inf when a cell is ±inf, found again then).
-        let m = max_abs(row);
-        s.max_abs = s.max_abs.max(m);
-        if m == f64::INFINITY
-            && s.infinite.is_none()
-            && let Some(k) = row.iter().position(|x| x.is_infinite())
-        {
-            s.infinite = Some((i * nv + k, row[k]));
-        }
-        let src: &[f64] = if row.iter().any(|x| x.is_nan()) {
-            s.has_nan = true;
+        // One compare finds NaN and ±inf alike; only such a row is looked at
+        // again (filled, and its first ±inf kept).
+        let src: &[f64] = if row.iter().any(|x| !(x.abs() < f64::INFINITY)) {
             scratch.copy_from_slice(row);
-            if !fill_row(&mut scratch) && s.empty_row.is_none() {
-                s.empty_row = Some(i);
+            let (nan, valid, infinite) = fill_row_checked(&mut scratch);
+            if let Some(k) = infinite
+                && s.infinite.is_none()
+            {
+                s.infinite = Some((i * nv + k, row[k]));
+            }
+            if nan {
+                if !s.has_nan && single == Single::No {
+                    let mut f = Vec::with_capacity(z.len());
+                    f.extend_from_slice(&z[..i * nv]);
+                    s.filled64 = Some(f);
+                }
+                s.has_nan = true;
+                if !valid && s.empty_row.is_none() {
+                    s.empty_row = Some(i);
+                }
             }
             &scratch
         } else {
             row
         };
+        if let Some(f) = &mut s.filled64 {
+            f.extend_from_slice(src);
+        }
         if let Some(f) = &mut s.filled32 {
             match single {
                 // Binary single precision: every value is an f32.
@@ -112,6 +165,7 @@ pub(super) fn scan(z: &[f64], nv: usize, single: Single) -> Scan {
     }
     if !exact {
         s.filled32 = None;
+        s.max_abs = f64::MAX;
     }
     s
 }

@@ -365,8 +365,14 @@ impl CrgRoad {
             }
         }
         let vmax = grid.v[0].abs().max(grid.v[nv - 1].abs());
-        let top = scan.max_abs + max_abs(&ref_z) + max_abs(&banking) * vmax;
-        if !top.is_finite() {
+        let lift = |m: f64| m + max_abs(&ref_z) + max_abs(&banking) * vmax;
+        // The scan's bound of |z| first (sums round monotonically, so a
+        // finite bound proves the exact sum finite); the exact largest |z|
+        // only when the bound overflows, so the error names the real sum.
+        if !lift(scan.max_abs).is_finite()
+            && let top = lift(fill::max_abs(&grid.z))
+            && !top.is_finite()
+        {
             return Err(not_finite(
                 "the largest elevation |z| + |reference z| + |banking·v|".into(),
                 top,
@@ -375,7 +381,8 @@ impl CrgRoad {
         // The f64 filled grid: now if evaluation needs it, else on demand.
         let filled = OnceLock::new();
         if scan.has_nan && scan.filled32.is_none() {
-            let _ = filled.set(fill::fill_all(&grid.z, nv));
+            let f = scan.filled64.unwrap_or_else(|| fill::fill_all(&grid.z, nv));
+            let _ = filled.set(f);
         }
         let lookup = Lookup::new(
             (grid.u0, grid.du, nu),
