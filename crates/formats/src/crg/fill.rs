@@ -52,8 +52,8 @@ pub(super) fn max_abs(z: &[f64]) -> f64 {
 
 /// Fills the NaN cells of one cross section in place like [`fill_row`] and
 /// returns, besides whether a cell is valid, the first ±inf cell: the test
-/// for NaN is the finiteness test (`!(|x| < inf)`, one compare for both), so
-/// the bound costs the fill nothing but the `abs`. Returns (any NaN, any
+/// for NaN is the finiteness test (`!is_finite()`, i.e. not `|x| < inf`: one
+/// compare for both), so the bound costs the fill nothing but the `abs`. Returns (any NaN, any
 /// valid cell, the first ±inf).
 fn fill_row_checked(row: &mut [f64]) -> (bool, bool, Option<usize>) {
     let mut infinite = None;
@@ -63,7 +63,7 @@ fn fill_row_checked(row: &mut [f64]) -> (bool, bool, Option<usize>) {
     }
     for k in 1..row.len() {
         let x = row[k];
-        if !(x.abs() < f64::INFINITY) {
+        if !x.is_finite() {
             if x.is_nan() {
                 nan = true;
                 row[k] = row[k - 1];
@@ -124,7 +124,7 @@ pub(super) fn scan(z: &[f64], nv: usize, single: Single) -> Scan {
     for (i, row) in z.chunks_exact(nv).enumerate() {
         // One compare finds NaN and ±inf alike; only such a row is looked at
         // again (filled, and its first ±inf kept).
-        let src: &[f64] = if row.iter().any(|x| !(x.abs() < f64::INFINITY)) {
+        let src: &[f64] = if row.iter().any(|x| !x.is_finite()) {
             scratch.copy_from_slice(row);
             let (nan, valid, infinite) = fill_row_checked(&mut scratch);
             if let Some(k) = infinite
