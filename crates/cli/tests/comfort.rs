@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{bin, ok, parse, tmp};
+use common::{bin, ok, parse, succeeded, tmp};
 use envsim::comfort::{Weighting, comfort, weight};
 
 /// A 30 s signal at 500 Hz (15 000 rows: several of the CLI's 4096-row chunks).
@@ -25,11 +25,7 @@ fn signal() -> (Vec<f64>, String) {
 }
 
 fn json(out: &std::process::Output) -> serde_json::Value {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
@@ -135,11 +131,7 @@ fn weight_and_running_write_the_library_signals() {
         .args(["--column", "a", "--weighting", "wd"])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let text = String::from_utf8(out.stdout).unwrap();
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some("t,a_w"));
@@ -217,31 +209,7 @@ fn bad_input_and_flags_are_errors_with_the_right_exit_code() {
 #[test]
 fn the_seat_of_the_car_goes_straight_into_comfort() {
     // The one-liner of `envsim vehicle simulate --help`, stage by stage.
-    let road = ok(
-        &[
-            "road",
-            "iso8608",
-            "--class",
-            "D",
-            "--tracks",
-            "2",
-            "--track-width",
-            "1.55",
-            "--length",
-            "100",
-            "--dx",
-            "0.02",
-            "--seed",
-            "1",
-        ],
-        None,
-    );
-    let car = ok(
-        &[
-            "vehicle", "simulate", "-", "--preset", "sedan", "--speed", "20", "--seat",
-        ],
-        Some(road.as_bytes()),
-    );
+    let car = common::sedan_seat_on_iso_d("100");
     let out = ok(
         &["comfort", "-", "--column", "a_seat", "--json"],
         Some(car.as_bytes()),

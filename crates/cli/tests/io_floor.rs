@@ -9,7 +9,7 @@ mod io_floor;
 
 mod common;
 
-use common::{bin, tmp};
+use common::{bin, succeeded, tmp};
 
 /// The first three columns of CSV text, and the fourth.
 fn columns(text: &[u8]) -> (Vec<u8>, Vec<Vec<u8>>) {
@@ -40,11 +40,7 @@ fn same_as_scp(path: &std::path::Path) {
             ])
             .output()
             .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        succeeded(&out);
         let (cli, _) = columns(&out.stdout);
         let (fl, beta) = columns(&floor);
         assert_eq!(cli.len(), fl.len());

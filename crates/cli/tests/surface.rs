@@ -25,7 +25,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::bin;
+use common::{bin, succeeded};
 
 /// The prefix of every file or directory a help example may write.
 const SCRATCH: &str = "out-";
@@ -376,11 +376,7 @@ fn study_summary_is_a_note_that_quiet_silences() {
         ])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     assert!(
         out.stderr.is_empty(),
         "{}",
@@ -401,11 +397,7 @@ fn modes_says_mass_for_one_mass_and_masses_for_more() {
         .args(["modes", "--params", one.to_str().unwrap()])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains(": 1 mass (belt)"), "{text}");
     let out = bin()
@@ -438,6 +430,16 @@ fn psd_names_the_missing_column_first() {
 }
 
 /// The text elements of an SVG document.
+/// Asserts that every one of `needles` is the text of an element of `texts`.
+fn has_texts(texts: &[String], needles: &[&str]) {
+    for needle in needles {
+        assert!(
+            texts.iter().any(|t| t == needle),
+            "{needle} not in {texts:?}"
+        );
+    }
+}
+
 fn svg_texts(svg: &str) -> Vec<String> {
     svg.split("<text")
         .skip(1)
@@ -464,11 +466,7 @@ fn psd_and_classify_draw_their_figures() {
         .args(["--plot", svg.to_str().unwrap()])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     // The CSV still goes to stdout, unchanged by --plot.
     let plain = bin()
         .args([
@@ -487,17 +485,15 @@ fn psd_and_classify_draw_their_figures() {
     assert!(text.starts_with("<svg"));
     let texts = svg_texts(&text);
     // (0.011 cycles/m is below this 20 m profile's first bin: not marked.)
-    for needle in [
-        "Welch PSD of z",
-        "spatial frequency [cycles/m]",
-        "ISO 8608 fit band to 2.83 c/m",
-        "PSD of z [m³]",
-    ] {
-        assert!(
-            texts.iter().any(|t| t == needle),
-            "{needle} not in {texts:?}"
-        );
-    }
+    has_texts(
+        &texts,
+        &[
+            "Welch PSD of z",
+            "spatial frequency [cycles/m]",
+            "ISO 8608 fit band to 2.83 c/m",
+            "PSD of z [m³]",
+        ],
+    );
 
     let svg = dir.join("class.svg");
     let out = bin()
@@ -509,11 +505,7 @@ fn psd_and_classify_draw_their_figures() {
         ])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let class = String::from_utf8(out.stdout).unwrap();
     let letter = class
         .lines()
@@ -562,27 +554,21 @@ fn filter_and_simulate_draw_their_figures() {
         .args(["--plot", svg.to_str().unwrap()])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let plain = bin()
         .args(["filter", road.to_str().unwrap(), "--model", "rwf"])
         .output()
         .unwrap();
     assert_eq!(out.stdout, plain.stdout, "--plot changes no data");
     let texts = svg_texts(&std::fs::read_to_string(&svg).unwrap());
-    for needle in [
-        "Road and effective road (rwf)",
-        "effective road w (rwf)",
-        "beta (rwf)",
-    ] {
-        assert!(
-            texts.iter().any(|t| t == needle),
-            "{needle} not in {texts:?}"
-        );
-    }
+    has_texts(
+        &texts,
+        &[
+            "Road and effective road (rwf)",
+            "effective road w (rwf)",
+            "beta (rwf)",
+        ],
+    );
 
     let svg = dir.join("s.svg");
     let out = bin()
@@ -590,17 +576,8 @@ fn filter_and_simulate_draw_their_figures() {
         .args(["--preset", "quarter-car", "--plot", svg.to_str().unwrap()])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let texts = svg_texts(&std::fs::read_to_string(&svg).unwrap());
-    for needle in ["fz [N]", "deflection [mm]", "contact force fz"] {
-        assert!(
-            texts.iter().any(|t| t == needle),
-            "{needle} not in {texts:?}"
-        );
-    }
+    has_texts(&texts, &["fz [N]", "deflection [mm]", "contact force fz"]);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -2,56 +2,18 @@
 //! trip, the pipes into comfort and rainflow, a CSV road == the same tracks
 //! in memory, errors naming file and line.
 
-use std::io::Write;
-use std::process::{Command, Stdio};
+mod common;
 
+use common::{data, ok, outcome as run};
 use envsim::car::{CarSource, VehicleSpec};
 use envsim::road::{Iso8608Params, IsoClass, tracks};
 use envsim::setup::SimulationSpec;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_envsim"))
-}
-
-fn data(name: &str) -> String {
-    format!("{}/../../examples/data/{name}", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn run(args: &[&str], stdin: Option<&[u8]>) -> (i32, String, String) {
-    let mut c = bin()
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // Fed from a thread: the child's output is read while it reads its input.
-    let mut pipe = c.stdin.take().unwrap();
-    let input = stdin.map(|s| s.to_vec());
-    let feeder = std::thread::spawn(move || {
-        if let Some(s) = input {
-            let _ = pipe.write_all(&s);
-        }
-    });
-    let o = c.wait_with_output().unwrap();
-    feeder.join().unwrap();
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8(o.stdout).unwrap(),
-        String::from_utf8(o.stderr).unwrap(),
-    )
-}
-
-fn ok(args: &[&str], stdin: Option<&[u8]>) -> String {
-    let (code, out, err) = run(args, stdin);
-    assert_eq!(code, 0, "{args:?}: {err}");
-    out
-}
-
+/// A fresh path for `name` in this test's scratch directory (no file yet).
 fn tmp(name: &str) -> String {
-    let d = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("vehicle-cli");
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name).to_str().unwrap().to_string()
+    let p = common::tmp(name, "");
+    std::fs::remove_file(&p).unwrap();
+    p.to_str().unwrap().to_string()
 }
 
 #[test]
@@ -93,31 +55,7 @@ fn params_prints_a_file_that_params_reads_back_identically() {
 
 #[test]
 fn the_outputs_pipe_into_comfort_and_rainflow() {
-    let road = ok(
-        &[
-            "road",
-            "iso8608",
-            "--class",
-            "D",
-            "--tracks",
-            "2",
-            "--track-width",
-            "1.55",
-            "--length",
-            "80",
-            "--dx",
-            "0.02",
-            "--seed",
-            "1",
-        ],
-        None,
-    );
-    let car = ok(
-        &[
-            "vehicle", "simulate", "-", "--preset", "sedan", "--speed", "20", "--seat",
-        ],
-        Some(road.as_bytes()),
-    );
+    let car = common::sedan_seat_on_iso_d("80");
     let comfort = ok(
         &["comfort", "-", "--column", "a_seat", "--json"],
         Some(car.as_bytes()),

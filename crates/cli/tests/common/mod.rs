@@ -135,3 +135,60 @@ pub fn parse(out: &(impl AsRef<[u8]> + ?Sized)) -> (Vec<String>, Vec<Vec<f64>>) 
         .collect();
     (header, rows)
 }
+
+/// A file of `examples/data` (its path as text).
+pub fn data(name: &str) -> String {
+    format!("{}/../../examples/data/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Runs `envsim args` with `stdin`: (exit code, -1 for a signal; stdout;
+/// stderr), as text.
+pub fn outcome(args: &[&str], stdin: Option<&[u8]>) -> (i32, String, String) {
+    let o = run(args, stdin);
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8(o.stdout).unwrap(),
+        String::from_utf8(o.stderr).unwrap(),
+    )
+}
+
+/// Asserts that a finished run succeeded, showing its stderr if not.
+pub fn succeeded(out: &Output) {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// The CSV of `envsim vehicle simulate - --preset sedan --speed 20 --seat`
+/// on the two tracks of an ISO 8608 class D road (`--track-width 1.55
+/// --dx 0.02 --seed 1`) of `length` metres: the first stages of the
+/// one-liner in `envsim vehicle simulate --help`.
+pub fn sedan_seat_on_iso_d(length: &str) -> String {
+    let road = ok(
+        &[
+            "road",
+            "iso8608",
+            "--class",
+            "D",
+            "--tracks",
+            "2",
+            "--track-width",
+            "1.55",
+            "--length",
+            length,
+            "--dx",
+            "0.02",
+            "--seed",
+            "1",
+        ],
+        None,
+    );
+    ok(
+        &[
+            "vehicle", "simulate", "-", "--preset", "sedan", "--speed", "20", "--seat",
+        ],
+        Some(road.as_bytes()),
+    )
+}
