@@ -546,7 +546,10 @@ impl SimulationSpec {
             in_plane: self.in_plane,
             ..SimulationSpec::default()
         };
-        if *self != road_fields {
+        // (compared as printed: a NaN load or in-plane option is equal to
+        // itself here, and refused by name in `resolve` below, not taken
+        // for a road field)
+        if format!("{self:?}") != format!("{road_fields:?}") {
             refuse(
                 "road",
                 "is not used by the tyre alone (only tyre, load and in_plane)",

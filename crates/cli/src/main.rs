@@ -139,23 +139,6 @@ fn is_broken_pipe(err: &anyhow::Error) -> bool {
     })
 }
 
-fn run(cli: Cli) -> anyhow::Result<()> {
-    // A spacing the command line set and a library refused: exit 2 (one
-    // rule, args::grid::spacing_refused), for every command reading a road.
-    let road = match &cli.command {
-        Command::Filter(a) => Some(a.road.clone()),
-        Command::Simulate(a) => Some(a.road.clone()),
-        Command::Classify(a) => Some(a.road.clone()),
-        Command::Iri(a) => Some(a.road.clone()),
-        _ => None,
-    };
-    let result = dispatch(cli);
-    match road {
-        Some(road) => result.map_err(|e| args::grid::spacing_refused(&road, e)),
-        None => result,
-    }
-}
-
 fn dispatch(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Filter(a) => filter::run(a),
@@ -287,9 +270,14 @@ fn ring_verdict(e: &envsim::ringmodel::Error) -> Verdict {
 /// once (a cause already in the message, as `path: io error` holds its
 /// I/O error, is not repeated).
 fn report(err: &anyhow::Error) -> (String, u8) {
-    let first = err.chain().find_map(verdict);
+    // (a usage error given as the context of a library's error, which
+    // stays in the chain for the rule below, is found by anyhow's downcast)
+    let first = match err.downcast_ref::<UsageError>() {
+        Some(u) => Some(Verdict::Usage(u.0.clone())),
+        None => err.chain().find_map(verdict),
+    };
     if let Some(Verdict::Usage(msg)) = first {
-        return (msg, 2);
+        return (args::refused::flags_refused(err, &msg).unwrap_or(msg), 2);
     }
     let mut msg = String::new();
     for e in err.chain() {
@@ -305,7 +293,12 @@ fn report(err: &anyhow::Error) -> (String, u8) {
     if let Some(Verdict::Data(Some(hint))) = first {
         msg.push_str(&format!(" ({hint})"));
     }
-    (msg, 1)
+    // The one rule for a value the command line gave and a library refused
+    // (`--a-e 1e308`, `--resample 1e308`): usage, led by the flags.
+    match args::refused::flags_refused(err, &msg) {
+        Some(msg) => (msg, 2),
+        None => (msg, 1),
+    }
 }
 
 /// Writes one line to stderr; a stderr that cannot be written (`2>/dev/full`)
@@ -330,7 +323,7 @@ fn main() -> ExitCode {
         }
     };
     QUIET.store(cli.quiet, std::sync::atomic::Ordering::Relaxed);
-    match run(cli) {
+    match dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) if is_broken_pipe(&err) => ExitCode::SUCCESS,
         Err(err) => {

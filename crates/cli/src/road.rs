@@ -204,9 +204,12 @@ pub enum RoadKind {
     },
 }
 
-/// A road-parameter error is a usage error (exit 2): the values came from flags.
+/// A road-parameter error is a usage error (exit 2): the values came from
+/// flags. The library's error stays in the chain, so `main`'s one rule
+/// (`args::refused`) leads the message with the flag it names.
 fn usage_err(what: &str, e: envsim::road::Error) -> anyhow::Error {
-    UsageError(format!("road {what}: {e}")).into()
+    let msg = format!("road {what}: {e}");
+    anyhow::Error::new(e).context(UsageError(msg))
 }
 
 fn write(profile: &Profile, output: Option<&str>) -> Result<()> {

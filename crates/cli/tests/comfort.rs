@@ -25,7 +25,7 @@ fn signal() -> (Vec<f64>, String) {
 }
 
 fn json(out: &std::process::Output) -> serde_json::Value {
-    succeeded(&out);
+    succeeded(out);
     serde_json::from_slice(&out.stdout).unwrap()
 }
 

@@ -2,8 +2,12 @@
 //! numbers (±1e308, 1e-308, NaN, ±inf) ends within a time bound in a clear
 //! outcome: exit 0 with no NaN or inf in the output, or exit 1 (data) or 2
 //! (usage) with a message; never a panic, an abort, a hang or a 300-digit
-//! number; a non-finite value, which no file gave, is never a data error
-//! (exit 1). The options are read from each command's `--help` (clap's
+//! number. A number given to a numeric option that is refused is a usage
+//! error (exit 2) naming the option, by the CLI's one rule
+//! (`args::refused`); exit 1 is left only to a computation that overflowed
+//! on the way ([`COMPUTED`]: an output not finite, an eigen-analysis that
+//! failed, no equilibrium, an unstable step at the run's speed) and never
+//! for NaN or ±inf, which no file gave. The options are read from each command's `--help` (clap's
 //! command tree), subcommands recursively, so a new option or subcommand is
 //! covered without editing this file (options whose value is a path,
 //! `<OUT>`, `<FILE.tir>`, are left out); a subcommand without a base
@@ -118,9 +122,25 @@ fn base(path: &[String], road: &str, dir: &Path) -> Option<Vec<Vec<String>>> {
         ["modes"] => vec![s(&["modes"]), s(&["modes", "--in-plane"])],
         ["params"] => vec![s(&["params"])],
         ["psd"] => vec![s(&["psd", road, "--column", "z", "--spatial"])],
-        ["road", "iso8608"] => vec![s(&[
-            "road", "iso8608", "--length", "20", "--dx", "0.05", "--class", "C",
-        ])],
+        ["road", "iso8608"] => vec![
+            s(&[
+                "road", "iso8608", "--length", "20", "--dx", "0.05", "--class", "C",
+            ]),
+            s(&[
+                "road",
+                "iso8608",
+                "--length",
+                "20",
+                "--dx",
+                "0.05",
+                "--class",
+                "C",
+                "--tracks",
+                "2",
+                "--track-width",
+                "1.5",
+            ]),
+        ],
         ["road", "step"] => vec![s(&["road", "step", "--height", "0.01"])],
         ["road", "cleat"] => vec![s(&[
             "road", "cleat", "--height", "0.01", "--length", "0.05",
@@ -174,6 +194,18 @@ fn base(path: &[String], road: &str, dir: &Path) -> Option<Vec<Vec<String>>> {
     })
 }
 
+/// `base` with `option=value` in place of the option's own value, if the
+/// base gives it (one argument `--option=value`, so that a value such as
+/// `-1e308` is never taken for a flag), else added at the end.
+fn with(base: &[String], option: &str, value: &str) -> Vec<String> {
+    let mut a = base.to_vec();
+    if let Some(i) = a.iter().position(|x| x == option) {
+        a.drain(i..i + 2);
+    }
+    a.push(format!("{option}={value}"));
+    a
+}
+
 /// Runs `args` in `dir` within [`BOUND`]; `(exit code, stdout, stderr)`.
 fn run(args: &[String], dir: &Path) -> (Option<i32>, String, String) {
     let mut child = Command::new(envsim())
@@ -212,23 +244,41 @@ fn run(args: &[String], dir: &Path) -> (Option<i32>, String, String) {
     (status.code(), out, err)
 }
 
-/// Whether the run gives a numeric option a non-finite value (NaN, ±inf):
-/// no file gave it, so refusing it is a usage error (exit 2), never a data
-/// error (exit 1). (Column-name options take it as a name, which a file
-/// may lack: exit 1 is right there.)
-fn user_value(args: &[String]) -> bool {
-    let numeric = |o: &str| !(o.ends_with("-col") || o == "--column");
-    args.iter().enumerate().any(|(i, a)| {
-        let (opt, v) = match a.split_once('=') {
-            Some((o, v)) => (o, v),
-            None => (a.as_str(), args.get(i + 1).map_or("", String::as_str)),
-        };
-        opt.starts_with("--") && numeric(opt) && matches!(v, "nan" | "inf" | "-inf")
-    })
+/// The refusals that are a computation's, not a value's: exit 1 with these
+/// words is a result that overflowed (or an equilibrium or a stable step
+/// that does not exist) for this input and these options together.
+const COMPUTED: [&str; 7] = [
+    "overflowed",
+    "not finite",
+    "not a finite number",
+    "eigen-analysis",
+    "no static equilibrium",
+    "stability limit",
+    "flat (constant)",
+];
+
+/// Whether `option` takes a column name (which a file may lack: exit 1 is
+/// right there) rather than a number.
+fn names_a_column(option: &str) -> bool {
+    option.ends_with("-col") || option == "--column"
 }
 
-/// Problems with one run's outcome, if any.
-fn judge(args: &[String], (code, out, err): &(Option<i32>, String, String)) -> Option<String> {
+/// One case: a base invocation with `option=value` in place of its own.
+struct Case {
+    option: String,
+    value: &'static str,
+    args: Vec<String>,
+}
+
+/// Problems with one case's outcome, if any. `applies` tells whether the
+/// option is usable with the case's base at all (an ordinary value is not
+/// refused with exit 2); only then must a refusal name it.
+fn judge(
+    case: &Case,
+    (code, out, err): &(Option<i32>, String, String),
+    applies: impl FnOnce() -> bool,
+) -> Option<String> {
+    let args = &case.args;
     let cmd = format!("envsim {}", args.join(" "));
     // (in the messages, and in a report on standard output)
     let long_number = [err, out].iter().any(|text| {
@@ -248,11 +298,19 @@ fn judge(args: &[String], (code, out, err): &(Option<i32>, String, String)) -> O
                 .any(|t| matches!(t, "NaN" | "nan" | "inf" | "-inf" | "+inf" | "NaN\r"));
             bad.then(|| format!("{cmd}: exit 0 with NaN or inf in the output"))
         }
-        Some(1) if user_value(args) => Some(format!(
+        _ if err.trim().is_empty() => Some(format!("{cmd}: exit {code:?} without a message")),
+        Some(1) if names_a_column(&case.option) => None,
+        Some(1) if matches!(case.value, "nan" | "inf" | "-inf") => Some(format!(
             "{cmd}: exit 1 (data) for a value only the command line can give: {err}"
         )),
-        Some(1 | 2) => {
-            (err.trim().is_empty()).then(|| format!("{cmd}: exit {code:?} without a message"))
+        Some(1) => (!COMPUTED.iter().any(|w| err.contains(w))).then(|| {
+            format!("{cmd}: exit 1 (data) for a value the command line gave, not exit 2: {err}")
+        }),
+        // (an overflow of a result no flag alone is to blame for is named
+        // as such)
+        Some(2) => {
+            (!err.contains(&case.option) && !COMPUTED.iter().any(|w| err.contains(w)) && applies())
+                .then(|| format!("{cmd}: exit 2 without naming {}: {err}", case.option))
         }
         other => Some(format!("{cmd}: exit {other:?}: {err}")),
     }
@@ -292,13 +350,11 @@ fn every_option_with_extreme_numbers_ends_clearly() {
             assert_eq!(r.0, Some(0), "base `envsim {}`: {}", b.join(" "), r.2);
             for o in options {
                 for v in VALUES {
-                    // An option of the base gets the value in its place.
-                    let mut a = b.clone();
-                    match a.iter().position(|x| x == o) {
-                        Some(i) => a[i + 1] = v.to_string(),
-                        None => a.push(format!("{o}={v}")),
-                    }
-                    cases.push(a);
+                    cases.push(Case {
+                        option: o.clone(),
+                        value: v,
+                        args: with(b, o, v),
+                    });
                 }
             }
         }
@@ -309,11 +365,15 @@ fn every_option_with_extreme_numbers_ends_clearly() {
         for _ in 0..4 {
             s.spawn(|| {
                 loop {
-                    let Some(args) = next.lock().unwrap().next() else {
+                    let Some(case) = next.lock().unwrap().next() else {
                         break;
                     };
-                    let r = run(args, dir.path());
-                    if let Some(p) = judge(args, &r) {
+                    let r = run(&case.args, dir.path());
+                    // (the base with the option at 1: refused too when the
+                    // option does not apply to this base)
+                    let base = &case.args[..case.args.len() - 1];
+                    let applies = || run(&with(base, &case.option, "1"), dir.path()).0 != Some(2);
+                    if let Some(p) = judge(case, &r, applies) {
                         problems.lock().unwrap().push(p);
                     }
                 }

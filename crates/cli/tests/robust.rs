@@ -56,9 +56,17 @@ fn endless_line_is_refused_naming_the_line() {
 fn resample_across_a_huge_gap_is_refused_naming_both_x() {
     fails(
         &["filter", "-", "--resample", "0.001"],
-        Some(b"x,z\n0,0\n1e308,0\n"),
+        Some(b"x,z\n0,0\n0.001,0\n1e308,0\n"),
         1,
-        "<stdin>:3: resampling from x = 0.0 to x = 1e308",
+        "<stdin>:4: resampling from x = 0.001 to x = 1e308",
+    );
+    // Refused on the first interval: no interval is coarse enough for the
+    // step, which is the command line's (exit 2 naming it).
+    fails(
+        &["classify", "-", "--resample", "1e-308"],
+        Some(b"x,z\n0,0\n0.005,0\n0.01,0\n"),
+        2,
+        "--resample 1e-308: <stdin>:3: resampling from x = 0.0 to x = 0.005",
     );
 }
 

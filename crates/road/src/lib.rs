@@ -212,6 +212,10 @@ pub enum Error {
         points: f64,
         /// The most one gap may give.
         limit: u64,
+        /// Whether the gap is the profile's first interval: then the step
+        /// itself is refused (no interval of the profile is coarse enough),
+        /// not one gap longer than the rest.
+        first: bool,
     },
     /// A profile would hold more samples than [`MAX_SAMPLES`].
     #[error("{samples:e} samples are more than the limit of {limit} (about 1 GiB per array)")]

@@ -122,6 +122,7 @@ impl Resampler {
                 dx: self.dx,
                 points: count,
                 limit: MAX_POINTS_PER_GAP,
+                first: px == self.x0,
             });
         }
         // The crate's output check, before anything of this gap is emitted:

@@ -8,5 +8,6 @@ pub mod flags;
 pub mod grid;
 pub mod inplane;
 pub mod plot;
+pub mod refused;
 pub mod run;
 pub mod tyre;

@@ -276,7 +276,9 @@ impl ProfileReader {
                     (envsim::road::Error::NotIncreasing { .. }, Some(prev)) => {
                         not_increasing(self.table.name(), &self.spec.x_name, &prev, &row)
                     }
-                    (e, _) => anyhow!("{}:{}: {e}", self.table.name(), row.line),
+                    (e, _) => {
+                        anyhow::Error::new(e).context(format!("{}:{}", self.table.name(), row.line))
+                    }
                 })?;
             }
         }

@@ -31,8 +31,9 @@ pub(super) fn fill_all(z: &[f64], nv: usize) -> Vec<f64> {
 
 /// The largest |x| of `row`, NaN ignored (inf when a cell is ±inf): eight
 /// independent maxima, so the loop runs at the speed of the loads rather
-/// than of one chain of compares. Only needed when the reference line or the
-/// banking lifts the road (see [`Scan::max_abs`]).
+/// than of one chain of compares. The ±inf test of a cross section with NaN
+/// cells, and the exact bound when the reference line or the banking lifts
+/// the road (see [`Scan::max_abs`]).
 pub(super) fn max_abs(z: &[f64]) -> f64 {
     let mut acc = [0.0f64; 8];
     let chunks = z.chunks_exact(8);
@@ -51,25 +52,17 @@ pub(super) fn max_abs(z: &[f64]) -> f64 {
 }
 
 /// Fills the NaN cells of one cross section in place like [`fill_row`] and
-/// returns, besides whether a cell is valid, the first ±inf cell: the test
-/// for NaN is the finiteness test (`!is_finite()`, i.e. not `|x| < inf`: one
-/// compare for both), so the bound costs the fill nothing but the `abs`. Returns (any NaN, any
-/// valid cell, the first ±inf).
+/// returns (any NaN, any valid cell, whether a cell is ±inf). The fill's
+/// loop tests for NaN alone; the ±inf test is [`max_abs`] of the filled row
+/// (eight lanes, while the row is in cache; every value of the filled row
+/// is a copy of one of its cells), and the position is looked for in the
+/// caller only when there is one.
 fn fill_row_checked(row: &mut [f64]) -> (bool, bool, Option<usize>) {
-    let mut infinite = None;
     let mut nan = row[0].is_nan();
-    if row[0].is_infinite() {
-        infinite = Some(0);
-    }
     for k in 1..row.len() {
-        let x = row[k];
-        if !x.is_finite() {
-            if x.is_nan() {
-                nan = true;
-                row[k] = row[k - 1];
-            } else if infinite.is_none() {
-                infinite = Some(k);
-            }
+        if row[k].is_nan() {
+            nan = true;
+            row[k] = row[k - 1];
         }
     }
     // After the forward pass only a leading run is NaN: it takes the first
@@ -78,7 +71,8 @@ fn fill_row_checked(row: &mut [f64]) -> (bool, bool, Option<usize>) {
         let v = row[first];
         row[..first].fill(v);
     }
-    (nan, !row[0].is_nan(), infinite)
+    let any_inf = max_abs(row) == f64::INFINITY;
+    (nan, !row[0].is_nan(), any_inf.then_some(0))
 }
 
 /// What one pass over a grid finds.
@@ -127,8 +121,9 @@ pub(super) fn scan(z: &[f64], nv: usize, single: Single) -> Scan {
         let src: &[f64] = if row.iter().any(|x| !x.is_finite()) {
             scratch.copy_from_slice(row);
             let (nan, valid, infinite) = fill_row_checked(&mut scratch);
-            if let Some(k) = infinite
+            if infinite.is_some()
                 && s.infinite.is_none()
+                && let Some(k) = row.iter().position(|x| x.is_infinite())
             {
                 s.infinite = Some((i * nv + k, row[k]));
             }
