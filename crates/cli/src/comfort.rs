@@ -173,7 +173,12 @@ impl Signal {
 
 /// A library error about a flag's value as a usage error naming the flag.
 fn flag<T>(r: envsim::comfort::Result<T>, flag: &str) -> Result<T> {
-    r.map_err(|e| UsageError(format!("{flag}: {e}")).into())
+    // (the library's error stays in the chain: the CLI's one rule,
+    // `args::refused`, names the flag a derived value came from)
+    r.map_err(|e| {
+        let msg = format!("{flag}: {e}");
+        anyhow::Error::new(e).context(UsageError(msg))
+    })
 }
 
 /// The library's refusal of fs (a value of --fs, or read from the time column).
@@ -231,7 +236,8 @@ pub fn run_comfort(args: ComfortArgs) -> Result<()> {
     let name = sig.name();
     let mut c = match Comfort::new(weighting, sig.fs, args.tau) {
         Err(e @ envsim::comfort::Error::InvalidParameter { name: "tau", .. }) => {
-            return Err(UsageError(format!("--tau: {e}")).into());
+            let msg = format!("--tau: {e}");
+            return Err(anyhow::Error::new(e).context(UsageError(msg)));
         }
         r => rate(r, &args.signal, &name)?,
     }

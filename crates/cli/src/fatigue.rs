@@ -137,7 +137,8 @@ fn usage(e: FatigueError) -> anyhow::Error {
         FatigueError::UnusedSu => "--su goes with --mean-correction goodman or gerber".into(),
         other => other.to_string(),
     };
-    UsageError(msg).into()
+    // (the library's error stays in the chain for the CLI's one rule)
+    anyhow::Error::new(e).context(UsageError(msg))
 }
 
 impl CountArgs {

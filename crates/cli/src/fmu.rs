@@ -162,15 +162,34 @@ pub fn run(a: FmuArgs) -> Result<()> {
         FmuModel::Dec3d => "dec3d",
     };
     let mut resources = Vec::new();
-    let mut pack = |path: &str| -> Result<String> {
+    // The files are named here and read only after the check below has read
+    // them through the library's bounded readers (a `/dev/zero` is refused
+    // there, before this reads a byte of it).
+    let mut inputs: Vec<&str> = Vec::new();
+    let mut pack = |path: &'_ str| -> Result<String> {
         let name = resource_name(path)?;
-        let data = std::fs::read(path).with_context(|| format!("cannot read {path}"))?;
-        resources.push((name.clone(), data));
+        resources.push((name.clone(), Vec::new()));
         Ok(name)
     };
     let road = pack(&a.road)?;
+    inputs.push(&a.road);
     let tyre = match (&a.tir, &a.params, &a.preset) {
-        (Some(f), _, _) | (_, Some(f), _) => pack(f)?,
+        (Some(f), _, _) | (_, Some(f), _) => {
+            // The FMU tells a tyre file from a preset name by its extension.
+            let (flag, ext) = if a.tir.is_some() {
+                ("--tir", ".tir")
+            } else {
+                ("--params", ".toml")
+            };
+            if !f.to_ascii_lowercase().ends_with(ext) {
+                return Err(crate::UsageError(format!(
+                    "{flag} {f:?}: the FMU tells a tyre file by its name, which must end in {ext}"
+                ))
+                .into());
+            }
+            inputs.push(f);
+            pack(f)?
+        }
         (_, _, Some(name)) => name.clone(),
         _ => "tno-205-60-r15".to_string(),
     };
@@ -211,7 +230,7 @@ pub fn run(a: FmuArgs) -> Result<()> {
     // road's start (the checks the host's fmi2ExitInitializationMode runs),
     // here on the files given.
     let abs = |p: &str| -> Result<String> {
-        Ok(std::fs::canonicalize(p)
+        Ok(std::path::absolute(p)
             .with_context(|| format!("cannot read {p}"))?
             .to_string_lossy()
             .into_owned())
@@ -237,6 +256,9 @@ pub fn run(a: FmuArgs) -> Result<()> {
         .map_err(translate)?;
     check.enter_initialization().map_err(translate)?;
     check.exit_initialization().map_err(translate)?;
+    for ((_, data), path) in resources.iter_mut().zip(&inputs) {
+        *data = std::fs::read(path).with_context(|| format!("cannot read {path}"))?;
+    }
     let description = model_description(&starts).map_err(translate)?;
     let names = envsim_fmu::vars::starts_file(&starts).map_err(translate)?;
     resources.push((

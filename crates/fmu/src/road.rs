@@ -55,23 +55,73 @@ pub fn read_profile(path: &Path, v: f64) -> Result<Profile, Error> {
     }
 }
 
-fn read_csv(path: &Path) -> Result<Profile, Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::ReadFile {
+/// The longest line a road CSV may have, bytes (the CLI's CSV reader has the
+/// same bound): a longer line, or a stream such as `/dev/zero` that never
+/// ends one, is refused before more is read.
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+
+/// The lines of `path` (1-based numbers, trimmed; blank and `#` lines
+/// skipped), each read with at most [`MAX_LINE_BYTES`] bytes.
+fn bounded_lines(
+    path: &Path,
+) -> Result<impl Iterator<Item = Result<(usize, String), Error>> + '_, Error> {
+    use std::io::{BufRead, Read};
+    let read_err = move |e: std::io::Error| Error::ReadFile {
         path: path.to_path_buf(),
         message: e.to_string(),
-    })?;
+    };
+    let mut reader =
+        std::io::BufReader::with_capacity(1 << 16, std::fs::File::open(path).map_err(read_err)?);
+    let mut n = 0usize;
+    let mut buf = Vec::new();
+    Ok(std::iter::from_fn(move || {
+        loop {
+            buf.clear();
+            n += 1;
+            let got = match (&mut reader)
+                .take(MAX_LINE_BYTES as u64 + 1)
+                .read_until(b'\n', &mut buf)
+            {
+                Ok(got) => got,
+                Err(e) => return Some(Err(read_err(e))),
+            };
+            if got == 0 {
+                return None;
+            }
+            if buf.len() > MAX_LINE_BYTES {
+                return Some(Err(Error::Road {
+                    path: path.to_path_buf(),
+                    line: n,
+                    reason: format!(
+                        "is longer than {MAX_LINE_BYTES} bytes (the most read for a line)"
+                    ),
+                }));
+            }
+            let Ok(text) = std::str::from_utf8(&buf) else {
+                return Some(Err(Error::Road {
+                    path: path.to_path_buf(),
+                    line: n,
+                    reason: "is not UTF-8 text".into(),
+                }));
+            };
+            let line = text.trim();
+            if !line.is_empty() && !line.starts_with('#') {
+                return Some(Ok((n, line.to_string())));
+            }
+        }
+    }))
+}
+
+fn read_csv(path: &Path) -> Result<Profile, Error> {
     let bad = |line: usize, reason: String| Error::Road {
         path: path.to_path_buf(),
         line,
         reason,
     };
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim()))
-        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
+    let mut lines = bounded_lines(path)?;
     let (hline, header) = lines
         .next()
+        .transpose()?
         .ok_or_else(|| bad(0, "has no header line".into()))?;
     let names: Vec<&str> = header.split(',').map(str::trim).collect();
     let col = |name: &str| names.iter().position(|n| *n == name);
@@ -82,7 +132,8 @@ fn read_csv(path: &Path) -> Result<Profile, Error> {
         ));
     };
     let (mut x, mut z) = (Vec::new(), Vec::new());
-    for (n, line) in lines {
+    for item in lines {
+        let (n, line) = item?;
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
         if fields.len() != names.len() {
             return Err(bad(
