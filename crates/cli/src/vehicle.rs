@@ -321,94 +321,81 @@ fn modes(args: ModesArgs) -> Result<()> {
         crate::note(format_args!("{n}"));
     }
     let limit = car.rk4_step_limit()?;
-    if args.damped {
-        return damped_modes(&car, limit, args.json);
-    }
-    let modes = car.modes()?;
+    // (JSON key, table heading or "" for JSON only, width, decimals)
+    type Col = (&'static str, &'static str, usize, usize);
+    let (what, cols, rows): (&str, &[Col], Vec<(String, Vec<f64>)>) = if args.damped {
+        let rows = car
+            .damped_modes()?
+            .into_iter()
+            .map(|m| {
+                let v = vec![m.freq_hz, m.damped_freq_hz, m.damping_ratio, m.re, m.im];
+                (m.label, v)
+            })
+            .collect();
+        let cols: &[Col] = &[
+            ("freq_hz", "f_n [Hz]", 10, 3),
+            ("damped_freq_hz", "f_d [Hz]", 10, 3),
+            ("damping_ratio", "zeta", 8, 4),
+            ("re", "", 0, 0),
+            ("im", "", 0, 0),
+        ];
+        ("damped modes", cols, rows)
+    } else {
+        let rows = car
+            .modes()?
+            .into_iter()
+            .map(|m| (m.label, vec![m.freq_hz, m.damping_ratio]))
+            .collect();
+        let cols: &[Col] = &[
+            ("freq_hz", "f_n [Hz]", 10, 3),
+            ("damping_ratio", "zeta", 8, 4),
+        ];
+        ("modes", cols, rows)
+    };
     let mut out = crate::io::out::stdout()?;
+    let name = &car.params().name;
     if args.json {
-        let list: Vec<serde_json::Value> = modes
+        let list: Vec<serde_json::Value> = rows
             .iter()
-            .map(|m| {
-                serde_json::json!({
-                    "label": m.label,
-                    "freq_hz": m.freq_hz,
-                    "damping_ratio": m.damping_ratio,
-                })
+            .map(|(label, v)| {
+                let mut m = serde_json::Map::new();
+                m.insert("label".into(), label.as_str().into());
+                for (c, x) in cols.iter().zip(v) {
+                    m.insert(c.0.into(), (*x).into());
+                }
+                serde_json::Value::Object(m)
             })
             .collect();
-        let doc = serde_json::json!({
-            "name": car.params().name,
-            "rk4_dt_limit_s": limit,
-            "modes": list,
-        });
-        writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
-        return Ok(());
-    }
-    let name = &car.params().name;
-    writeln!(
-        out,
-        "{}: full car, {} modes, RK4 step limit {:.3e} s",
-        if name.is_empty() { "custom" } else { name },
-        modes.len(),
-        limit
-    )?;
-    writeln!(out, "{:<32} {:>10} {:>8}", "mode", "f_n [Hz]", "zeta")?;
-    for m in &modes {
-        writeln!(
-            out,
-            "{:<32} {:>10.3} {:>8.4}",
-            m.label, m.freq_hz, m.damping_ratio
-        )?;
-    }
-    Ok(())
-}
-
-fn damped_modes(car: &envsim::vehicle::Vehicle, limit: f64, json: bool) -> Result<()> {
-    let modes = car.damped_modes()?;
-    let mut out = crate::io::out::stdout()?;
-    let name = &car.params().name;
-    if json {
-        let list: Vec<serde_json::Value> = modes
-            .iter()
-            .map(|m| {
-                serde_json::json!({
-                    "label": m.label,
-                    "freq_hz": m.freq_hz,
-                    "damped_freq_hz": m.damped_freq_hz,
-                    "damping_ratio": m.damping_ratio,
-                    "re": m.re,
-                    "im": m.im,
-                })
-            })
-            .collect();
-        let doc = serde_json::json!({
+        let mut doc = serde_json::json!({
             "name": name,
-            "damped": true,
             "rk4_dt_limit_s": limit,
             "modes": list,
         });
+        if args.damped {
+            doc["damped"] = true.into();
+        }
         writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
         return Ok(());
     }
     writeln!(
         out,
-        "{}: full car, {} damped modes, RK4 step limit {:.3e} s",
+        "{}: full car, {} {what}, RK4 step limit {:.3e} s",
         if name.is_empty() { "custom" } else { name },
-        modes.len(),
+        rows.len(),
         limit
     )?;
-    writeln!(
-        out,
-        "{:<32} {:>10} {:>10} {:>8}",
-        "mode", "f_n [Hz]", "f_d [Hz]", "zeta"
-    )?;
-    for m in &modes {
-        writeln!(
-            out,
-            "{:<32} {:>10.3} {:>10.3} {:>8.4}",
-            m.label, m.freq_hz, m.damped_freq_hz, m.damping_ratio
-        )?;
+    let shown = || cols.iter().enumerate().filter(|(_, c)| !c.1.is_empty());
+    let mut line = format!("{:<32}", "mode");
+    for (_, c) in shown() {
+        line += &format!(" {:>w$}", c.1, w = c.2);
+    }
+    writeln!(out, "{line}")?;
+    for (label, v) in &rows {
+        let mut line = format!("{label:<32}");
+        for (j, c) in shown() {
+            line += &format!(" {:>w$.d$}", v[j], w = c.2, d = c.3);
+        }
+        writeln!(out, "{line}")?;
     }
     Ok(())
 }
