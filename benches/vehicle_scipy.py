@@ -124,7 +124,8 @@ def python_side(loop, scipy_scaled):
     # the scipy times are for STEPS steps' simulated time; scale to this call's rows
     ratios = ", ".join(f"{m} rtol {r:g}: {t * rows / STEPS / el:.0f}x" for (m, r, _), t in scipy_scaled.items())
     print(f"envsim.vehicle_simulate (model scp, envelope included), fastest of {REPEAT}: {rows} rows in {el:.3f} s "
-          f"({el / rows * 1e9:.0f} ns/row; the example's loop {loop / STEPS * 1e9:.0f} ns/step); "
+          f"({el / rows * 1e9:.0f} ns/row; the example's loop {loop / STEPS * 1e9:.0f} ns/step: "
+          f"{el / rows / (loop / STEPS):.2f}x the loop, target <= 1.2x); "
           f"faster than solve_ivp by {ratios}")
 
 
