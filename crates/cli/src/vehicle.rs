@@ -323,7 +323,8 @@ fn modes(args: ModesArgs) -> Result<()> {
     let limit = car.rk4_step_limit()?;
     // (JSON key, table heading or "" for JSON only, width, decimals)
     type Col = (&'static str, &'static str, usize, usize);
-    let (what, cols, rows): (&str, &[Col], Vec<(String, Vec<f64>)>) = if args.damped {
+    type Rows = Vec<(String, Vec<f64>)>;
+    let (what, cols, rows): (&str, &[Col], Rows) = if args.damped {
         let rows = car
             .damped_modes()?
             .into_iter()
