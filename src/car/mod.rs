@@ -225,7 +225,7 @@ impl VehicleSpec {
         let (mut p, dir) = match &self.car {
             CarSource::Preset(name) => (VehicleParams::preset(name)?, None),
             CarSource::Toml(path) => {
-                let text = std::fs::read_to_string(path).map_err(|e| {
+                let text = envsim_ringmodel::read_parameter_file(path).map_err(|e| {
                     crate::setup::Error::Ring(envsim_ringmodel::Error::ReadFile {
                         path: path.clone(),
                         kind: e.kind(),

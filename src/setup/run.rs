@@ -161,11 +161,13 @@ fn vertical(
 
 /// An in-plane parameter file.
 fn in_plane_toml(path: &std::path::Path) -> Result<InPlaneParams, Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| envsim_ringmodel::Error::ReadFile {
-        path: path.to_path_buf(),
-        kind: e.kind(),
-        os_code: e.raw_os_error(),
-        message: e.to_string(),
+    let text = envsim_ringmodel::read_parameter_file(path).map_err(|e| {
+        envsim_ringmodel::Error::ReadFile {
+            path: path.to_path_buf(),
+            kind: e.kind(),
+            os_code: e.raw_os_error(),
+            message: e.to_string(),
+        }
     })?;
     InPlaneParams::from_toml_str(&text).map_err(|e| {
         Error::Ring(envsim_ringmodel::Error::InFile {

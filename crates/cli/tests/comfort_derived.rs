@@ -23,7 +23,9 @@ fn a_window_refused_for_the_rate_names_fs() {
     }
     // --tau itself, given: named as before.
     common::fails(
-        &["comfort", &p, "--column", "a", "--fs", "500", "--tau", "1e300"],
+        &[
+            "comfort", &p, "--column", "a", "--fs", "500", "--tau", "1e300",
+        ],
         None,
         2,
         "--tau",

@@ -68,7 +68,7 @@ pub use model::{
 };
 pub use params::{
     ContactParams, MAX_MASSES, MassParams, PRESETS, STANDARD_GRAVITY, TopKind, TopParams,
-    TyreParams, tno,
+    TyreParams, read_parameter_file, tno,
 };
 pub use simulator::{
     Output, Row, SimOptions, Simulator, simulate, simulate_heights, simulate_heights_into,

@@ -383,7 +383,7 @@ impl TyreParams {
     /// ```
     pub fn from_toml_path(path: impl AsRef<std::path::Path>) -> Result<Self, Error> {
         let path = path.as_ref();
-        let text = read_bounded(path).map_err(|e| Error::ReadFile {
+        let text = read_parameter_file(path).map_err(|e| Error::ReadFile {
             path: path.to_path_buf(),
             kind: e.kind(),
             os_code: e.raw_os_error(),
@@ -580,9 +580,12 @@ impl TyreParams {
 /// in-contact mode sits at the paper's 77.7 Hz.
 const SEED_SIDEWALL_K: f64 = 1.932e6;
 
-/// The whole of a parameter file of at most [`TyreParams::MAX_FILE_BYTES`]
-/// bytes, as UTF-8.
-fn read_bounded(path: &std::path::Path) -> std::io::Result<String> {
+/// The whole of a parameter file (TOML) of at most
+/// [`TyreParams::MAX_FILE_BYTES`] bytes, as UTF-8: a larger file, or a stream
+/// such as `/dev/zero` that goes on past it, is refused
+/// ([`std::io::ErrorKind::FileTooLarge`]) before more is read. The one bound
+/// of every TOML parameter file envsim reads (the tyre's, the vehicle's).
+pub fn read_parameter_file(path: &std::path::Path) -> std::io::Result<String> {
     use std::io::Read;
     let max = TyreParams::MAX_FILE_BYTES;
     let too_large = || {
