@@ -12,7 +12,7 @@
   --model scp` and `--model dec` with `--threads 1` on the same file, all
   writing through standard output to a file; medians of 5 interleaved runs,
   wall and CPU time. Targets: scp <= 1.10x the floor, dec <= 1.25x (printed
-  as floor / envsim, so >= 0.91 and >= 0.80); `--threads 2` >= 1.6x one
+  as floor / envsim, so >= 0.909 and >= 0.800); `--threads 2` >= 1.6x one
   thread.
 * Peak RSS (os.wait4 on the child) at 1e6 vs 3e6 rows: must not grow with the
   file (the ratio column is RSS(1e6) / RSS(3e6); printed in MB).
@@ -152,7 +152,7 @@ def run(report, quick: bool = False) -> None:
         for i, what in ((0, "wall"), (1, "CPU")):
             report.row("cli", f"filter --model {model} --threads 1, {n_big:.0e} rows, {what}", med[model][i],
                        f"io_floor ({what}, median of 5)", med["floor"][i],
-                       f">= {1 / target:.2f}x ({model} <= {target:.2f}x floor)")
+                       f">= {1 / target:.3f}x ({model} <= {target:.2f}x floor)")
     report.row("cli", f"filter --model dec --threads 2, {n_big:.0e} rows, wall", med["dec2"][0],
                "filter --model dec --threads 1", med["dec"][0], ">= 1.6x")
     report.row("cli", f"peak RSS: {n_big:.0e} rows (vs {n_small:.0e})", rss_big, f"RSS at {n_small:.0e} rows",

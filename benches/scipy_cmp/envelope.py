@@ -151,4 +151,4 @@ def run_boundary(report, z: np.ndarray, dx: float) -> None:
         same = repr(float(np.sum(w))) == sum_core or repr(float(sum(w.tolist()))) == sum_core
         t_py = timeit(lambda: envsim.filter(z, dx=dx, model=model), repeat=5)
         report.row("envelope", f"python filter(model={model}) vs Rust core, same z" + ("" if same else " (sums differ!)"),
-                   t_py, "copy + Envelope::apply_vec (timing)", t_core, ">= 0.91x (call <= 1.10x core)")
+                   t_py, "copy + Envelope::apply_vec (timing)", t_core, ">= 0.909x (call <= 1.10x core)")
