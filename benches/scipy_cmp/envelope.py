@@ -144,7 +144,7 @@ def run_boundary(report, z: np.ndarray, dx: float) -> None:
                    f"target {CORE_NS[model]:g} ns/sample", CORE_NS[model],
                    f">= 1x ({model} <= {CORE_NS[model]:g} ns/sample)", unit="ns")
     report.row("envelope", "core scp vs a copy of the bytes it reads and writes", core["scp"][0],
-               "two new arrays from z (examples/timing)", core["copy"][0], ">= 0.5x (scp <= 2x the copy)")
+               "two new arrays from z (crates/envelope/examples/timing.rs)", core["copy"][0], ">= 0.5x (scp <= 2x the copy)")
     for model in ("scp", "rwf", "dec"):
         w, _ = envsim.filter(z, dx=dx, model=model)
         t_core, sum_core = core[f"{model}+copy"]
