@@ -115,6 +115,10 @@ pub struct StudyConfig {
     pub tir: Option<std::path::PathBuf>,
 }
 
+/// Smallest step height of the step test, m (1 µm: below it the step's
+/// force spectrum underflows the figures' logarithmic axes).
+pub const MIN_STEP_HEIGHT: f64 = 1e-6;
+
 /// Most road realisations per class the study runs.
 pub const MAX_REALISATIONS: usize = 1000;
 
@@ -238,6 +242,24 @@ impl StudyConfig {
         pos("dx", self.dx)?;
         pos("stretch_length", self.stretch_length)?;
         pos("step_height", self.step_height)?;
+        if self.step_height < MIN_STEP_HEIGHT {
+            return Err(Error::Config {
+                field: "step_height",
+                reason: format!(
+                    "{:?} m is below {MIN_STEP_HEIGHT:?} m: the step's force spectrum would underflow the figures' log axes",
+                    self.step_height
+                ),
+            });
+        }
+        let intervals = self.length / self.dx;
+        if !(2.0..=envsim_road::MAX_SAMPLES as f64 - 1.0).contains(&intervals) {
+            return Err(Error::Config {
+                field: "length",
+                reason: format!(
+                    "length/dx = {intervals:?} must be between 2 and 2^27 - 1 samples (about 1 GiB per array)"
+                ),
+            });
+        }
         pos("verify_dx", self.verify_dx)?;
         if !(self.lead_in.is_finite() && self.lead_in >= 0.0) {
             return Err(Error::Config {
@@ -288,6 +310,15 @@ impl StudyConfig {
                 field: "dx",
                 reason: format!(
                     "speed/dx = {fs:?} Hz: the force must be sampled above 240 Hz to see the tyre mode and the 60-100 Hz band"
+                ),
+            });
+        }
+        if self.lead_in >= self.length {
+            return Err(Error::Config {
+                field: "lead_in",
+                reason: format!(
+                    "{:?} m must be below the road length {:?} m",
+                    self.lead_in, self.length
                 ),
             });
         }

@@ -269,6 +269,15 @@ pub fn run(a: FmuArgs) -> Result<()> {
         Some(p) => PathBuf::from(p),
         None => default_lib()?,
     };
+    // (a regular file has the size it has: a device such as /dev/zero
+    // would be read without end)
+    if !std::fs::metadata(&lib_path).is_ok_and(|m| m.is_file()) {
+        return Err(crate::UsageError(format!(
+            "--lib {:?}: not a regular file (the FMU's shared library, libenvsim_fmu.so)",
+            lib_path.display().to_string()
+        ))
+        .into());
+    }
     let lib =
         std::fs::read(&lib_path).with_context(|| format!("cannot read {}", lib_path.display()))?;
     let bytes = envsim_fmu::pack::fmu(&description, lib, resources)

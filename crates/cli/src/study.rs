@@ -134,7 +134,7 @@ fn config(a: &StudyArgs) -> Result<StudyConfig> {
 pub fn run_study(args: StudyArgs) -> Result<()> {
     let cfg = config(&args)?;
     if let Err(e) = cfg.validate() {
-        return Err(UsageError(e.to_string()).into());
+        return Err(UsageError(option_error(&e)).into());
     }
     let bar = if !crate::quiet() && std::io::stderr().is_terminal() {
         let bar = ProgressBar::with_draw_target(Some(1), ProgressDrawTarget::stderr());
@@ -176,4 +176,21 @@ pub fn run_study(args: StudyArgs) -> Result<()> {
         args.out.join("report.md").display()
     ));
     Ok(())
+}
+
+/// A configuration error as the command line says it: a field that is one
+/// of `envsim study`'s flags (clap's argument ids are the field names) is
+/// named as the flag, `--lead-in: …`; another field (one only a library
+/// caller sets) keeps the library's words.
+fn option_error(e: &study::Error) -> String {
+    use clap::Args as _;
+    if let study::Error::Config { field, reason } = e {
+        let cmd = StudyArgs::augment_args(clap::Command::new("study"));
+        if let Some(arg) = cmd.get_arguments().find(|a| a.get_id() == *field)
+            && let Some(long) = arg.get_long()
+        {
+            return format!("--{long}: {reason}");
+        }
+    }
+    e.to_string()
 }

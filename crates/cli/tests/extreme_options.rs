@@ -12,6 +12,10 @@
 //! covered without editing this file (options whose value is a path,
 //! `<OUT>`, `<FILE.tir>`, are left out); a subcommand without a base
 //! invocation below fails the test.
+//!
+//! The second test gives `/dev/zero` to every input: each command's road
+//! or signal and every option whose value is an input file (`<FILE…>`), under a
+//! 4 GB memory cap: a refusal within the bound, never a read without one.
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -39,8 +43,13 @@ fn data(name: &str) -> String {
         .to_string()
 }
 
-/// The subcommand paths of `path` and the options of each that take a value.
-fn tree(path: &[String], out: &mut Vec<(Vec<String>, Vec<String>)>) {
+/// A command path, its options that take a number (or a name), and its
+/// options that take an input file.
+type Commands = Vec<(Vec<String>, Vec<String>, Vec<String>)>;
+
+/// The subcommand paths of `path` and the options of each that take a value
+/// (numbers, and input files apart).
+fn tree(path: &[String], out: &mut Commands) {
     let help = Command::new(envsim())
         .args(path)
         .arg("--help")
@@ -49,6 +58,7 @@ fn tree(path: &[String], out: &mut Vec<(Vec<String>, Vec<String>)>) {
     let text = String::from_utf8_lossy(&help.stdout).to_string();
     let mut subs = Vec::new();
     let mut options = Vec::new();
+    let mut files = Vec::new();
     let mut in_commands = false;
     for line in text.lines() {
         if line.starts_with("Commands:") {
@@ -76,10 +86,17 @@ fn tree(path: &[String], out: &mut Vec<(Vec<String>, Vec<String>)>) {
             && !is_path(value)
         {
             options.push(format!("--{name}"));
+        } else if let Some(rest) = long.strip_prefix("--")
+            && let Some((name, value)) = rest.split_once(' ')
+            && value.trim_start_matches(['[', '<']).starts_with("FILE")
+            && name != "output"
+            && line.starts_with("  ")
+        {
+            files.push(format!("--{name}"));
         }
     }
     if subs.is_empty() {
-        out.push((path.to_vec(), options));
+        out.push((path.to_vec(), options, files));
     }
     for s in subs {
         let mut p = path.to_vec();
@@ -208,7 +225,20 @@ fn with(base: &[String], option: &str, value: &str) -> Vec<String> {
 
 /// Runs `args` in `dir` within [`BOUND`]; `(exit code, stdout, stderr)`.
 fn run(args: &[String], dir: &Path) -> (Option<i32>, String, String) {
-    let mut child = Command::new(envsim())
+    run_in(Command::new(envsim()), args, dir)
+}
+
+/// [`run`] with the address space capped at 4 GB (`ulimit -v`): a read
+/// without a bound ends in "out of memory" there instead of taking the
+/// machine's memory.
+fn run_capped(args: &[String], dir: &Path) -> (Option<i32>, String, String) {
+    let mut sh = Command::new("sh");
+    sh.args(["-c", "ulimit -v 4000000; exec \"$0\" \"$@\"", envsim()]);
+    run_in(sh, args, dir)
+}
+
+fn run_in(mut cmd: Command, args: &[String], dir: &Path) -> (Option<i32>, String, String) {
+    let mut child = cmd
         .args(args)
         .current_dir(dir)
         .stdin(Stdio::null())
@@ -316,16 +346,16 @@ fn judge(
     }
 }
 
-#[test]
-fn every_option_with_extreme_numbers_ends_clearly() {
-    let dir = tempfile::tempdir().unwrap();
+/// The test's inputs in `dir`: a 20 m road (returned) and `sim.csv`, the
+/// tyre's response on it for the comfort commands.
+fn inputs(dir: &Path) -> String {
     // 400 rows every 5 cm (20 m: long enough for the IRI's 11 m lead-in).
     let mut text = String::from("x,z\n");
     for i in 0..400 {
         let x = i as f64 * 0.05;
         text.push_str(&format!("{x:?},{:?}\n", 0.003 * (x * 1.3).sin()));
     }
-    let road = dir.path().join("road.csv");
+    let road = dir.join("road.csv");
     std::fs::write(&road, text).unwrap();
     let road = road.display().to_string();
     // An acceleration signal (the tyre's response) for the comfort commands.
@@ -334,13 +364,19 @@ fn every_option_with_extreme_numbers_ends_clearly() {
         .output()
         .unwrap();
     assert!(sim.status.success());
-    std::fs::write(dir.path().join("sim.csv"), sim.stdout).unwrap();
+    std::fs::write(dir.join("sim.csv"), sim.stdout).unwrap();
+    road
+}
 
+#[test]
+fn every_option_with_extreme_numbers_ends_clearly() {
+    let dir = tempfile::tempdir().unwrap();
+    let road = inputs(dir.path());
     let mut commands = Vec::new();
     tree(&[], &mut commands);
     assert!(commands.len() >= 10, "{commands:?}");
     let mut cases = Vec::new();
-    for (path, options) in &commands {
+    for (path, options, _) in &commands {
         let bases = base(path, &road, dir.path())
             .unwrap_or_else(|| panic!("no base invocation for `envsim {}`", path.join(" ")));
         for b in &bases {
@@ -374,6 +410,87 @@ fn every_option_with_extreme_numbers_ends_clearly() {
                     let base = &case.args[..case.args.len() - 1];
                     let applies = || run(&with(base, &case.option, "1"), dir.path()).0 != Some(2);
                     if let Some(p) = judge(case, &r, applies) {
+                        problems.lock().unwrap().push(p);
+                    }
+                }
+            });
+        }
+    });
+    let problems = problems.into_inner().unwrap();
+    assert!(
+        problems.is_empty(),
+        "{} of {} runs:\n{}",
+        problems.len(),
+        cases.len(),
+        problems.join("\n")
+    );
+}
+
+/// What `envsim args` did with `/dev/zero` as an input, if it is a problem:
+/// the refusal must be an exit 1 or 2 with one short message, within
+/// [`BOUND`] and under the memory cap (no read without a bound, no panic).
+fn judge_zero(args: &[String], r: &(Option<i32>, String, String)) -> Option<String> {
+    let cmd = format!("envsim {}", args.join(" "));
+    let err = &r.2;
+    if !matches!(r.0, Some(1) | Some(2)) {
+        return Some(format!("{cmd}: exit {:?}: {err}", r.0));
+    }
+    if err.trim().is_empty() || err.len() > 4096 {
+        return Some(format!("{cmd}: a message of {} bytes", err.len()));
+    }
+    ["panicked", "out of memory", "memory allocation"]
+        .iter()
+        .find(|w| err.contains(*w))
+        .map(|w| format!("{cmd}: {w}: {err}"))
+}
+
+#[test]
+fn every_file_input_is_read_with_a_bound() {
+    let dir = tempfile::tempdir().unwrap();
+    let road = inputs(dir.path());
+    let sim = dir.path().join("sim.csv").display().to_string();
+    let mut commands = Vec::new();
+    tree(&[], &mut commands);
+    let mut cases: Vec<Vec<String>> = Vec::new();
+    let zero = "/dev/zero".to_string();
+    for (path, _, files) in &commands {
+        let bases = base(path, &road, dir.path())
+            .unwrap_or_else(|| panic!("no base invocation for `envsim {}`", path.join(" ")));
+        for b in &bases {
+            // the road (or signal) the base reads, positional or by flag
+            if b.iter().any(|a| *a == road || *a == sim) {
+                cases.push(
+                    b.iter()
+                        .map(|a| {
+                            if *a == road || *a == sim {
+                                zero.clone()
+                            } else {
+                                a.clone()
+                            }
+                        })
+                        .collect(),
+                );
+            }
+            for f in files {
+                cases.push(with(b, f, &zero));
+            }
+        }
+    }
+    cases.sort();
+    cases.dedup();
+    // (every file option of `simulate`, `fmu`, `vehicle`, … and every
+    // command that reads a road)
+    assert!(cases.len() >= 20, "{cases:?}");
+    let problems = Mutex::new(Vec::new());
+    let next = Mutex::new(cases.iter());
+    std::thread::scope(|s| {
+        for _ in 0..4 {
+            s.spawn(|| {
+                loop {
+                    let Some(args) = next.lock().unwrap().next() else {
+                        break;
+                    };
+                    if let Some(p) = judge_zero(args, &run_capped(args, dir.path())) {
                         problems.lock().unwrap().push(p);
                     }
                 }
