@@ -121,7 +121,7 @@ def rust_core(z: np.ndarray, dx: float) -> dict[str, tuple[float, str]]:
     out = {}
     for line in text.splitlines():
         parts = line.split()
-        if parts and parts[0].split("+")[0] in ("scp", "rwf", "dec", "copy"):
+        if parts and parts[0].split("+")[0].split("-")[0] in ("scp", "rwf", "dec", "copy"):
             ns = float(parts[parts.index("ns/sample") - 1])
             out[parts[0]] = (ns * 1e-9 * len(z), parts[-1])
     return out
@@ -140,11 +140,22 @@ def run_boundary(report, z: np.ndarray, dx: float) -> None:
     n = len(z)
     for model in ("scp", "rwf", "dec"):
         t = core[model][0]
-        report.row("envelope", f"core {model} Envelope::apply, {n} samples, ns/sample", t * 1e9 / n,
+        report.row("envelope", f"core {model} Envelope::apply (new arrays), {n} samples, ns/sample", t * 1e9 / n,
                    f"target {CORE_NS[model]:g} ns/sample", CORE_NS[model],
                    f">= 1x ({model} <= {CORE_NS[model]:g} ns/sample)", unit="ns")
-    report.row("envelope", "core scp vs a copy of the bytes it reads and writes", core["scp"][0],
-               "two new arrays from z (crates/envelope/examples/timing.rs)", core["copy"][0], ">= 0.5x (scp <= 2x the copy)")
+    # `apply` writes two new arrays: most of its time is the first touch of
+    # their pages (as for the copy into two new arrays beside it); `apply_into`
+    # on two buffers the caller owns and has touched before is the filter's
+    # own cost (as the CLI's reused block buffers see it), against the same
+    # copy into such buffers.
+    report.row("envelope", f"core scp Envelope::apply_into, touched buffers, {n} samples, ns/sample",
+               core["scp-into"][0] * 1e9 / n, f"target {CORE_NS['scp']:g} ns/sample", CORE_NS["scp"],
+               f">= 1x (scp <= {CORE_NS['scp']:g} ns/sample)", unit="ns")
+    report.row("envelope", "core scp apply (2 new arrays) vs a copy into 2 new arrays", core["scp"][0],
+               "copy of z to 2 new arrays (crates/envelope/examples/timing.rs)", core["copy"][0],
+               ">= 0.5x (scp <= 2x the copy)")
+    report.row("envelope", "core scp apply_into (touched) vs a copy into 2 touched arrays", core["scp-into"][0],
+               "copy of z into 2 touched arrays (timing)", core["copy-into"][0], ">= 0.5x (scp <= 2x the copy)")
     for model in ("scp", "rwf", "dec"):
         w, _ = envsim.filter(z, dx=dx, model=model)
         t_core, sum_core = core[f"{model}+copy"]

@@ -153,19 +153,24 @@ pub(crate) fn dilate_at(z: &[f64], kernel: &Arc<Kernel>, taps: &Taps, h: &mut [f
     let s = e.saturating_sub(w);
     fh(&z[s..], kernel, e - s, &mut h[e..]);
     let mut st = Vec::new();
+    let mut plan = Plan::default();
+    // A chunk's tables cover its own blocks and the window's around them:
+    // with a wide window, a chunk of a few windows keeps that share small.
+    let groups = (taps.mhi - taps.mlo + 1) as usize;
+    let chunk_len = CHUNK.max(CHUNK_WINDOWS * groups / VB);
     let mut b = blo;
     while b < bhi_end {
-        let nb = CHUNK.min((bhi_end - b) / VB);
+        let nb = chunk_len.min((bhi_end - b) / VB);
         let out = &mut h[b * T..(b + nb * VB) * T];
         match level {
-            Level::Base => chunk::<[f64; V]>(z, taps, b, nb, &mut st, out),
+            Level::Base => chunk::<[f64; V]>(z, taps, b, nb, &mut st, &mut plan, out),
             #[cfg(target_arch = "x86_64")]
             Level::Avx2 => {
                 assert!(std::arch::is_x86_feature_detected!("avx2"));
                 // SAFETY: the CPU runs AVX2 (checked on the line above).
                 #[allow(unsafe_code)]
                 unsafe {
-                    chunk_avx2(z, taps, b, nb, &mut st, out)
+                    chunk_avx2(z, taps, b, nb, &mut st, &mut plan, out)
                 }
             }
             #[cfg(target_arch = "x86_64")]
@@ -174,7 +179,7 @@ pub(crate) fn dilate_at(z: &[f64], kernel: &Arc<Kernel>, taps: &Taps, h: &mut [f
                 // SAFETY: the CPU runs AVX-512F (checked on the line above).
                 #[allow(unsafe_code)]
                 unsafe {
-                    chunk_avx512(z, taps, b, nb, &mut st, out)
+                    chunk_avx512(z, taps, b, nb, &mut st, &mut plan, out)
                 }
             }
         }
@@ -206,14 +211,30 @@ fn fh(z: &[f64], kernel: &Arc<Kernel>, skip: usize, out: &mut [f64]) {
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn chunk_avx2(z: &[f64], taps: &Taps, b: usize, nb: usize, st: &mut Vec<f64>, out: &mut [f64]) {
-    chunk::<crate::vector::Avx2>(z, taps, b, nb, st, out)
+fn chunk_avx2(
+    z: &[f64],
+    taps: &Taps,
+    b: usize,
+    nb: usize,
+    st: &mut Vec<f64>,
+    plan: &mut Plan,
+    out: &mut [f64],
+) {
+    chunk::<crate::vector::Avx2>(z, taps, b, nb, st, plan, out)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn chunk_avx512(z: &[f64], taps: &Taps, b: usize, nb: usize, st: &mut Vec<f64>, out: &mut [f64]) {
-    chunk::<crate::vector::Avx512>(z, taps, b, nb, st, out)
+fn chunk_avx512(
+    z: &[f64],
+    taps: &Taps,
+    b: usize,
+    nb: usize,
+    st: &mut Vec<f64>,
+    plan: &mut Plan,
+    out: &mut [f64],
+) {
+    chunk::<crate::vector::Avx512>(z, taps, b, nb, st, plan, out)
 }
 
 /// `nb` vectors from block `b` (outputs `T b .. T (b + nb VB)`, written to `out`).
@@ -224,6 +245,7 @@ fn chunk<L: Lanes>(
     b: usize,
     nb: usize,
     st: &mut Vec<f64>,
+    plan: &mut Plan,
     out: &mut [f64],
 ) {
     let (mlo, mhi) = (taps.mlo, taps.mhi);
@@ -275,8 +297,12 @@ fn chunk<L: Lanes>(
     // Per group m (index m - mlo): the bound of its super-group
     // (m and the next SUPER - 1 groups away from 0) and of all groups from m
     // outwards. Groups s ..= e read blocks s - mlo ..= e - mlo + VB.
-    let plan: Vec<[[usize; 2]; 2]> = (mlo..=mhi)
-        .map(|m| {
+    // (the same for every chunk of the same length: made again only for
+    // the last, shorter one)
+    if plan.len != len {
+        plan.len = len;
+        plan.bounds.clear();
+        plan.bounds.extend((mlo..=mhi).map(|m| {
             let (sup, rest) = if m >= 0 {
                 let e = (m + SUPER as isize - 1).min(mhi);
                 ((m, e), (m, mhi))
@@ -289,37 +315,43 @@ fn chunk<L: Lanes>(
                 query(sup.0 - mlo, sup.1 - mlo + vb),
                 query(rest.0 - mlo, rest.1 - mlo + vb),
             ]
-        })
-        .collect();
+        }));
+    }
     let ctx = Ctx {
         st,
         gb,
         gx: &taps.gx,
         gmax: &taps.gmax,
-        plan: &plan,
+        plan: &plan.bounds,
         z,
         mlo,
         mhi,
     };
-    for v in 0..nb {
-        let p0 = (b + v * VB) * T;
-        let mut best = group(ctx.gx, z, mlo, p0, 0, L::neg_inf());
-        let mut floor = best.lowest();
-        let (mut left, mut right) = (-1isize, 1isize);
-        while left >= mlo || right <= mhi {
-            if right <= mhi {
-                right = ctx.side(v, p0, right, 1, &mut best, &mut floor);
-            }
-            if left >= mlo {
-                left = ctx.side(v, p0, left, -1, &mut best, &mut floor);
-            }
-        }
-        best.store(&mut out[v * V..]);
+    // Windows of more than [`HINT_GROUPS`] groups: see [`Ctx::vectors`].
+    if mhi - mlo + 1 > HINT_GROUPS {
+        ctx.vectors::<L, true>(b, nb, out);
+    } else {
+        ctx.vectors::<L, false>(b, nb, out);
     }
 }
 
 /// Groups per super-group (one bound skips them all).
 const SUPER: usize = 4;
+
+/// Windows of more groups than this start each vector's maximum at the
+/// group that decided the vector before (see [`Ctx::vectors`]).
+const HINT_GROUPS: isize = 200;
+
+/// Chunks are at least this many windows long (in vectors per group).
+const CHUNK_WINDOWS: usize = 2;
+
+/// The table entries of each group's bounds (see [`chunk`]), for chunks
+/// whose tables are `len` blocks long.
+#[derive(Default)]
+struct Plan {
+    len: usize,
+    bounds: Vec<[[usize; 2]; 2]>,
+}
 
 /// What the group loop of one chunk reads.
 struct Ctx<'a> {
@@ -336,6 +368,57 @@ struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
+    /// The `nb` vectors from block `b` into `out`. With `HINT`, each vector
+    /// sums first (after group 0) the group that last raised the floor of
+    /// the vector before, one vector on (the same road samples): its maximum
+    /// is usually close to the answer, so that the bounds skip most other
+    /// groups of a wide window (the order in which groups are summed does
+    /// not change a maximum). With few groups most are summed anyway, and
+    /// the extra one costs more than the bounds save.
+    #[inline(always)]
+    fn vectors<L: Lanes, const HINT: bool>(&self, b: usize, nb: usize, out: &mut [f64]) {
+        let (mlo, mhi) = (self.mlo, self.mhi);
+        let mut hint = 0isize;
+        for v in 0..nb {
+            let p0 = (b + v * VB) * T;
+            let mut best = group(self.gx, self.z, mlo, p0, 0, L::neg_inf());
+            if HINT && hint != 0 {
+                best = group(self.gx, self.z, mlo, p0, hint, best);
+            }
+            let mut floor = best.lowest();
+            let mut last = hint;
+            let (mut left, mut right) = (-1isize, 1isize);
+            while left >= mlo || right <= mhi {
+                if right <= mhi {
+                    right = self.side::<L, HINT>(
+                        v,
+                        p0,
+                        right,
+                        1,
+                        &mut best,
+                        &mut floor,
+                        (hint, &mut last),
+                    );
+                }
+                if left >= mlo {
+                    left = self.side::<L, HINT>(
+                        v,
+                        p0,
+                        left,
+                        -1,
+                        &mut best,
+                        &mut floor,
+                        (hint, &mut last),
+                    );
+                }
+            }
+            best.store(&mut out[v * V..]);
+            if HINT {
+                hint = (last - VB as isize).clamp(mlo, mhi);
+            }
+        }
+    }
+
     /// Largest height of the two table entries `q`, for vector `v`.
     #[inline(always)]
     fn height(&self, v: usize, q: [usize; 2]) -> f64 {
@@ -346,9 +429,11 @@ impl Ctx<'_> {
     /// The super-group of vector `v` (first output `p0`) starting at group
     /// `m` on the side `dir` (+1 right, -1 left): skipped whole if its bound
     /// is not above the floor, else group by group. Returns the next group of
-    /// that side, or one past the end when nothing further can win.
+    /// that side, or one past the end when nothing further can win. Group
+    /// `hint` is skipped (summed already); `last` becomes the group that
+    /// last raised the floor.
     #[inline(always)]
-    fn side<L: Lanes>(
+    fn side<L: Lanes, const HINT: bool>(
         &self,
         v: usize,
         p0: usize,
@@ -356,6 +441,7 @@ impl Ctx<'_> {
         dir: isize,
         best: &mut L,
         floor: &mut f64,
+        (hint, last): (isize, &mut isize),
     ) -> isize {
         let gi = (m - self.mlo) as usize;
         let gm = self.gmax[gi];
@@ -372,9 +458,13 @@ impl Ctx<'_> {
                     return stop;
                 }
                 let gj = (mm - self.mlo) as usize;
-                if self.gb[v * VB + gj] + self.gmax[gj] > *floor {
+                if (!HINT || mm != hint) && self.gb[v * VB + gj] + self.gmax[gj] > *floor {
                     *best = group(self.gx, self.z, self.mlo, p0, mm, *best);
-                    *floor = best.lowest();
+                    let raised = best.lowest();
+                    if HINT && raised > *floor {
+                        *last = mm;
+                    }
+                    *floor = raised;
                 }
             }
         }
@@ -454,6 +544,22 @@ mod tests {
                 Kernel::super_ellipse(0.4588, 0.2994, 1.5257, 0.001).unwrap(),
             );
             check(&z, Kernel::super_ellipse(0.05, 0.03, 1.0, 0.001).unwrap());
+        }
+    }
+
+    #[test]
+    fn wide_windows_start_from_the_hint_and_equal_brute_force() {
+        // More than HINT_GROUPS groups (3000 taps a side), on a smooth, a
+        // rough and a stepped road, and chunks of several windows.
+        let steps: Vec<f64> = (0..14000).map(|i| ((i / 997) % 7) as f64 * 0.01).collect();
+        for z in [road(14000, 3, 1e-4), road(14000, 5, 0.05), steps] {
+            let circle = Kernel::circle(3.0005, 0.001).unwrap();
+            assert!(Taps::new(&circle).mhi - Taps::new(&circle).mlo + 1 > HINT_GROUPS);
+            check(&z, circle);
+            check(
+                &z,
+                Kernel::super_ellipse(3.0005, 0.2994, 1.5257, 0.001).unwrap(),
+            );
         }
     }
 
