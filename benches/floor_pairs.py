@@ -2,7 +2,11 @@
 """`envsim filter --threads 1` against the I/O floor (`crates/cli/examples/io_floor.rs`).
 
 Usage: python3 benches/floor_pairs.py [--rows 3000000] [--pairs 5] [--models scp,dec]
-       [--threads 1] [ROAD.csv]
+       [--threads 1 | --threads 1,2] [ROAD.csv]
+
+With `--threads 1,2` every model runs with both, interleaved, and the
+wall-time ratio of one thread to two is printed against issue 24's
+target (>= 1.6x).
 
 Without ROAD.csv the road of issue 24 is made first
 (`envsim road iso8608 --class C --length 15000 --dx 0.005 --seed 3`, 3·10⁶ rows).
@@ -78,11 +82,13 @@ def main() -> int:
                             "--seed", "3", "-q", "-o", str(road)], check=True)
         out = Path(d) / "out.csv"
         load0 = os.getloadavg()
-        runs: dict[str, list[tuple[float, float]]] = {k: [] for k in ["floor", *models]}
+        threads = [t for t in args.threads.split(",") if t]
+        keys = [(m, t) for m in models for t in threads]
+        runs: dict = {k: [] for k in ["floor", *keys]}
         for _ in range(args.pairs):
             runs["floor"].append(run([floor, str(road)], out))
-            for m in models:
-                runs[m].append(run([envsim, "filter", str(road), "--model", m, "--threads", args.threads, "-q"], out))
+            for m, t in keys:
+                runs[(m, t)].append(run([envsim, "filter", str(road), "--model", m, "--threads", t, "-q"], out))
         load1 = os.getloadavg()
     med = {k: (statistics.median(w for w, _ in v), statistics.median(c for _, c in v)) for k, v in runs.items()}
     print(f"CPU: {cpu_model()}, {os.cpu_count()} cores; load average {load0[0]:.2f} before, {load1[0]:.2f} after")
@@ -91,12 +97,16 @@ def main() -> int:
     print("|---|---|---|---|---|---|")
     fw, fc = med["floor"]
     print(f"| io_floor | {fw*1e3:.0f} ms | {fc*1e3:.0f} ms | 1 | 1 | |")
-    for m in models:
-        w, c = med[m]
-        t = TARGETS.get(m) if args.threads == "1" else None
+    for m, th in keys:
+        w, c = med[(m, th)]
+        t = TARGETS.get(m) if th == "1" else None
         verdict = ("PASS" if max(w / fw, c / fc) <= t else "FAIL") if t else ""
-        print(f"| filter --model {m} | {w*1e3:.0f} ms | {c*1e3:.0f} ms | {w/fw:.2f}x | {c/fc:.2f}x | "
+        print(f"| filter --model {m} --threads {th} | {w*1e3:.0f} ms | {c*1e3:.0f} ms | {w/fw:.2f}x | {c/fc:.2f}x | "
               f"{'<= %.2fx (wall and CPU) %s' % (t, verdict) if t else ''} |")
+    if "1" in threads and "2" in threads:
+        for m in models:
+            r = med[(m, "1")][0] / med[(m, "2")][0]
+            print(f"filter --model {m}: --threads 1 / --threads 2 wall {r:.2f}x  >= 1.6x {'PASS' if r >= 1.6 else 'FAIL'}")
     return 0
 
 

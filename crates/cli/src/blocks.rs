@@ -7,8 +7,10 @@
 //! (`io::blockread`: the serial reader's lines, checks and first error); other
 //! inputs (standard input, pipes, field files, `--dx`, `--resample`) are
 //! read row by row. Each batch of `N` blocks of rows is filtered on the pool
-//! from its own samples plus the envelope's halo of its neighbours
-//! (`Envelope::apply_span`, exact) and formatted as CSV on those threads;
+//! in pieces of a few thousand rows (so that the threads share the work
+//! evenly while the writer or another process takes a core), each from its
+//! own samples plus the envelope's halo of its neighbours
+//! (`Envelope::apply_span`, exact), and formatted as CSV on those threads;
 //! the finished blocks are written in order, and for a regular file the
 //! batch before is written while the next one is read and filtered. Memory
 //! is bounded by two batches of `N × block` rows plus halos, whatever the
@@ -57,6 +59,8 @@ fn fill_rows(
 /// The rows read and the outputs computed so far.
 struct Batches<'a> {
     env: &'a Envelope,
+    /// Text buffers written out, to be filled again.
+    spare: &'a Spare,
     pool: &'a rayon::ThreadPool,
     name: String,
     halo: usize,
@@ -93,15 +97,18 @@ impl Batches<'_> {
         } else {
             self.done + self.batch
         };
-        let (block, halo, base, env, name) =
-            (self.block, self.halo, self.base, self.env, &self.name);
-        let starts: Vec<usize> = (self.done..end).step_by(block).collect();
+        let (halo, base, env, name) = (self.halo, self.base, self.env, &self.name);
+        // Pieces of a block (see [`Batches::piece`]), not whole blocks, are
+        // the tasks: a thread slowed down by the writer or by another
+        // process leaves the rest of its block to the others.
+        let starts: Vec<usize> = (self.done..end).step_by(self.piece()).collect();
+        let (piece, spare) = (self.piece(), self.spare);
         let (xs, zs) = (&self.xs, &self.zs);
         let blocks: Vec<Result<Block>> = self.pool.install(|| {
             starts
                 .par_iter()
                 .map(|&a| {
-                    let b = (a + block).min(end);
+                    let b = (a + piece).min(end);
                     let lo = a.saturating_sub(halo).max(base);
                     let hi = (b + halo).min(n_read);
                     let (mut w, mut beta) = (vec![0.0; b - a], vec![0.0; b - a]);
@@ -113,8 +120,11 @@ impl Batches<'_> {
                     // Formatted here, on this thread; a block with a
                     // non-finite value goes back as numbers, for the writer
                     // to report in its own words.
-                    let (mut text, mut buf) =
-                        (Vec::with_capacity(80 * (b - a)), ryu::Buffer::new());
+                    let popped = spare.lock().map(|mut v| v.pop()).ok().flatten();
+                    let mut text = popped.unwrap_or_default();
+                    text.clear();
+                    text.reserve(80 * (b - a));
+                    let mut buf = ryu::Buffer::new();
                     for row in rows.clone() {
                         if format_row(&mut text, &mut buf, &row).is_err() {
                             return Ok(Block::Numbers(rows.collect()));
@@ -206,7 +216,7 @@ impl Batches<'_> {
         Ok(true)
     }
 
-    /// Outputs filtered at once on one thread: 4096, or eight halos when
+    /// Outputs filtered at once by one thread: 4096, or eight halos when
     /// the window is wider (the halos on both sides are filtered again).
     fn piece(&self) -> usize {
         4096.max(8 * self.halo).min(self.block.max(1))
@@ -221,8 +231,12 @@ impl Batches<'_> {
     }
 }
 
-/// Writes finished blocks in order.
-fn write(out: &mut CsvOut, blocks: Vec<Block>) -> Result<()> {
+/// Text buffers of blocks already written (used again: a new one of this
+/// size would fault its pages in).
+type Spare = std::sync::Mutex<Vec<Vec<u8>>>;
+
+/// Writes finished blocks in order; their buffers go to `spare`.
+fn write(out: &mut CsvOut, blocks: Vec<Block>, spare: &Spare) -> Result<()> {
     for blk in blocks {
         match blk {
             Block::Text(text, n) => {
@@ -232,6 +246,9 @@ fn write(out: &mut CsvOut, blocks: Vec<Block>) -> Result<()> {
                 while let Some(p) = pieces.next() {
                     let rows = if pieces.peek().is_none() { n } else { 0 };
                     out.formatted_rows(p, rows)?;
+                }
+                if let Ok(mut v) = spare.lock() {
+                    v.push(text);
                 }
             }
             Block::Numbers(rows) => {
@@ -270,8 +287,10 @@ pub fn filter_blocks(
         .num_threads(threads.min(workers))
         .build()
         .map_err(|e| anyhow!("cannot start {threads} threads: {e}"))?;
+    let spare = Spare::default();
     let mut b = Batches {
         env,
+        spare: &spare,
         pool: &pool,
         name: reader.name().to_string(),
         halo: env.halo(),
@@ -312,7 +331,7 @@ pub fn filter_blocks(
                         next = Some(b.next(|xs, zs, want| rows.fill(&pool, xs, zs, want)));
                     });
                     if let Some(blocks) = ready.take() {
-                        wrote = write(&mut out, blocks);
+                        wrote = write(&mut out, blocks, &spare);
                     }
                 });
                 wrote?;
@@ -324,7 +343,7 @@ pub fn filter_blocks(
         }
         None => {
             while let Some(blocks) = b.next(|xs, zs, want| fill_rows(reader, xs, zs, want))? {
-                write(&mut out, blocks)?;
+                write(&mut out, blocks, &spare)?;
             }
         }
     }

@@ -32,6 +32,9 @@ const CHUNK: u64 = CSV_BUF as u64;
 /// Bytes the record splitter of one block takes at a time.
 const BLOCK_BUF: usize = 1 << 16;
 
+/// Pieces of a block parsed as separate tasks with several threads.
+const PARTS: usize = 4;
+
 /// The file read chunk by chunk at the serial reader's offsets, each chunk
 /// through its line-length guard.
 struct Raw {
@@ -250,7 +253,8 @@ pub struct BlockRows {
     prev: Row,
     queued: Vec<Row>,
     target: usize,
-    threads: usize,
+    /// Blocks parsed at once.
+    jobs: usize,
     serial: Option<Serial>,
     bar: ProgressBar,
     done: bool,
@@ -279,8 +283,12 @@ impl BlockRows {
             resume.offset,
             resume.sniffed,
         )?;
-        // About 24 bytes a row, at most 64 MiB a block.
-        let target = block_rows.saturating_mul(24).clamp(1, 64 << 20);
+        // About 24 bytes a row, at most 64 MiB a block; several threads
+        // parse [`PARTS`] pieces of a block each, so that a thread slowed
+        // down (by the writer, or by another process on its core) leaves
+        // pieces for the others to take.
+        let parts = if threads > 1 { PARTS } else { 1 };
+        let target = (block_rows.saturating_mul(24) / parts).clamp(1, 64 << 20);
         let mut buf = Vec::with_capacity(target + 2 * CHUNK as usize);
         buf.extend_from_slice(&head);
         Ok(BlockRows {
@@ -294,7 +302,7 @@ impl BlockRows {
             prev,
             queued,
             target,
-            threads: threads.max(1),
+            jobs: threads.max(1) * parts,
             serial: None,
             bar: resume.bar,
             done: false,
@@ -380,30 +388,49 @@ impl BlockRows {
                 self.fill_serial(xs, zs, want)?;
                 continue;
             }
-            let mut blocks = Vec::with_capacity(self.threads);
-            while blocks.len() < self.threads {
+            // The raw blocks first; then the scans for line breaks and
+            // quotes and the lone `\r` pass, block by block on the pool (with
+            // several threads they are not serial work).
+            let mut raw = Vec::with_capacity(self.jobs);
+            let mut tail = None;
+            while raw.len() < self.jobs {
                 match self.next_block() {
-                    Next::Block(mut b) => {
-                        let (lines, quote) = scan(&b);
-                        if quote {
-                            // A quoted field may hold line breaks.
-                            self.go_serial(b);
-                            break;
-                        }
-                        // (a block ends in `\n`, or at the end of the input)
-                        let lone = lone_cr_to_lf(&mut b, None);
-                        blocks.push((b, self.buf_line));
-                        self.buf_line += lines + lone;
-                    }
-                    Next::Serial => {
-                        self.go_serial(Vec::new());
+                    Next::Block(b) => raw.push(b),
+                    other => {
+                        tail = Some(other);
                         break;
                     }
-                    Next::End => {
+                }
+            }
+            let scans: Vec<(u64, bool)> = if raw.len() > 1 {
+                pool.install(|| raw.par_iter().map(|b| scan(b)).collect())
+            } else {
+                raw.iter().map(|b| scan(b)).collect()
+            };
+            // A quoted field may hold line breaks: from the first block with
+            // a quote on, the rest of the input is read row by row.
+            let quoted = raw.split_off(scans.iter().position(|s| s.1).unwrap_or(raw.len()));
+            // (a block ends in `\n`, or at the end of the input)
+            let lones: Vec<u64> = if raw.len() > 1 {
+                pool.install(|| raw.par_iter_mut().map(|b| lone_cr_to_lf(b, None)).collect())
+            } else {
+                raw.iter_mut().map(|b| lone_cr_to_lf(b, None)).collect()
+            };
+            let mut blocks = Vec::with_capacity(raw.len());
+            for ((b, &(lines, _)), lone) in raw.into_iter().zip(&scans).zip(lones) {
+                blocks.push((b, self.buf_line));
+                self.buf_line += lines + lone;
+            }
+            if !quoted.is_empty() {
+                self.go_serial(quoted.concat());
+            } else {
+                match tail {
+                    Some(Next::Serial) => self.go_serial(Vec::new()),
+                    Some(Next::End) => {
                         self.done = true;
                         self.bar.finish_and_clear();
-                        break;
                     }
+                    _ => {}
                 }
             }
             let parse = Parse {

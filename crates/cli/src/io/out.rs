@@ -223,7 +223,10 @@ fn push_field(line: &mut Vec<u8>, s: &str) {
 /// (`io::tests::shortest_is_ryu` checks the two agree).
 #[inline]
 pub(crate) fn shortest<'a>(z: &'a mut zmij::Buffer, r: &'a mut ryu::Buffer, v: f64) -> &'a [u8] {
-    if v.abs() < 1e16 {
+    // (+0 is every row's `beta` of SCP and of a flat road)
+    if v.to_bits() == 0 {
+        b"0.0"
+    } else if v.abs() < 1e16 {
         z.format_finite(v).as_bytes()
     } else {
         r.format_finite(v).as_bytes()
