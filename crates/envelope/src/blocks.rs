@@ -391,8 +391,7 @@ impl Ctx<'_> {
             while left >= mlo || right <= mhi {
                 if right <= mhi {
                     right = self.side::<L, HINT>(
-                        v,
-                        p0,
+                        (v, p0),
                         right,
                         1,
                         &mut best,
@@ -402,8 +401,7 @@ impl Ctx<'_> {
                 }
                 if left >= mlo {
                     left = self.side::<L, HINT>(
-                        v,
-                        p0,
+                        (v, p0),
                         left,
                         -1,
                         &mut best,
@@ -435,8 +433,7 @@ impl Ctx<'_> {
     #[inline(always)]
     fn side<L: Lanes, const HINT: bool>(
         &self,
-        v: usize,
-        p0: usize,
+        (v, p0): (usize, usize),
         m: isize,
         dir: isize,
         best: &mut L,
