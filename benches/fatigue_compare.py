@@ -3,8 +3,9 @@
 10**7 samples of a Gaussian random walk: turning points + four-point
 rainflow + Palmgren-Miner damage (k = 5). rfcnt (C) counts on 100 classes
 (it always classes); envsim is timed on the same classes and on the raw
-floats. fatpack (numpy + Python) is timed on 10**6 samples and reported per
-sample. Then the CLI (`envsim damage`) on CSV files of 10**6 and 10**7 rows:
+floats; fatpack (numpy + Python, `find_rainflow_ranges(x, k=100)`) on the
+same 10**7 samples, unscaled; beside them a pass that only reads the array
+(the floor of any count: memory bandwidth). Then the CLI (`envsim damage`) on CSV files of 10**6 and 10**7 rows:
 wall time and peak RSS (flat memory: the residue is all it holds), and fed
 through a pipe by benches/fatigue_stream.py (no file) at the row counts in
 FATIGUE_PIPE_ROWS (default 10**6,10**7; the README's 10**8 row:
@@ -68,26 +69,30 @@ def main():
     try:
         import fatpack
 
-        m = min(n, 1_000_000)
-        y = x[:m]
-
         def fp():
-            ranges = fatpack.find_rainflow_ranges(y, k=100)
+            ranges = fatpack.find_rainflow_ranges(x, k=100)
             return np.sum((ranges / 2 / sd) ** k / nd)
 
+        # The same samples, unscaled (a few seconds).
         t_fp, d_fp = best(fp, repeat=1)
-        t_fp *= n / m
-        rows.append((f"fatpack (k=100 classes, {m} samples, scaled)", t_fp, None))
+        rows.append(("fatpack (k=100 classes)", t_fp, None))
     except ImportError:
         t_fp = None
         print("fatpack: not installed")
+    # The floor of any count: one pass that only reads the array (numpy's max).
+    t_read, _ = best(lambda: x.max(), repeat=5)
+    rows.append(("a pass that only reads the samples (x.max())", t_read, None))
     print(f"{'':44s} {'ns/sample':>10s} {'damage':>14s}")
     for name, t, d in rows:
         print(f"{name:44s} {t / n * 1e9:10.2f} {'' if d is None else f'{d:14.6e}'}")
     if t_rf:
         print(f"envsim vs rfcnt, same classes: {t_rf / t_cls:.1f}x (floats: {t_rf / t_raw:.1f}x); target >= 3x")
     if t_fp:
-        print(f"envsim vs fatpack: {t_fp / t_cls:.0f}x; target >= 100x")
+        verdict = "PASS" if t_fp / t_cls >= 100 else "FAIL"
+        print(
+            f"envsim vs fatpack, same 100 classes: {t_fp / t_cls:.0f}x; target >= 100x: {verdict} "
+            f"(the read-only floor would be {t_fp / t_read:.0f}x; envsim costs {t_cls / t_read:.1f} reads)"
+        )
     cli(x)
 
 

@@ -4,7 +4,7 @@
 //! pass that only reads the samples (the lower bound of any count).
 //!
 //! `cargo run --release -p envsim-fatigue --example speed [-- N [c|par]]`
-//! (`c`: 100 classes; `par`: `rainflow` against `rainflow_par`);
+//! (`c`: 100 classes; `profile`: only `signal_damage` on 100 classes, 20 times; `par`: `rainflow` against `rainflow_par`);
 //! under callgrind: `valgrind --tool=callgrind target/release/examples/speed 1000000`
 //! counts instructions per sample.
 use std::hint::black_box;
@@ -114,6 +114,11 @@ fn main() {
         let d = black_box(f());
         (t.elapsed().as_secs_f64() / n as f64 * 1e9, d)
     };
+    if mode.as_deref() == Some("profile") {
+        // Only the sliced pass, 20 times (for a profiler).
+        let (t, _) = time(&|| (0..20).map(|_| sliced(black_box(&x), &opts, &model)).sum());
+        return println!("signal_damage {:.2} ns/sample", t / 20.0);
+    }
     let (t1, d1) = time(&|| per_sample(black_box(&x), &opts, &model));
     let (t2, d2) = time(&|| sliced(black_box(&x), &opts, &model));
     let (t0, _) = time(&|| read_only(black_box(&x)));

@@ -25,6 +25,8 @@ pub(crate) struct Scratch {
     pub(crate) values: Vec<f64>,
     /// The block's turning points.
     pub(crate) tp: Vec<Point>,
+    /// The class path's edges and kernel.
+    pub(crate) class: crate::classed::ClassPath,
 }
 
 /// The gate's state while moving: the direction of the last move (`true`:

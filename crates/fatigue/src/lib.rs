@@ -49,6 +49,7 @@
 #![deny(missing_docs)]
 
 mod astm;
+mod classed;
 mod counter;
 mod damage;
 mod kernel;
@@ -57,6 +58,7 @@ mod par;
 mod par_stack;
 mod residue;
 mod signal;
+mod skip;
 mod spectra;
 mod turning;
 
@@ -68,7 +70,7 @@ pub use damage::{
 pub use options::{Classes, Method, Options, ResidueMethod};
 pub use par::rainflow_par;
 pub use residue::Residue;
-pub use signal::{SignalDamage, signal_damage};
+pub use signal::{SignalDamage, signal_damage, signal_damage_checked};
 pub use spectra::{
     LevelCrossings, Matrix, add_range_pair, from_to, level_crossings, load_spectrum, range_mean,
     range_pair,

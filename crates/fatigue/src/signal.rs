@@ -39,6 +39,24 @@ pub fn signal_damage(
     model: Option<&DamageModel>,
     del: Option<DelSum>,
 ) -> Result<SignalDamage, Error> {
+    match signal_damage_checked(x, opts, model, del, usize::MAX, &mut || true)? {
+        Some(r) => Ok(r),
+        None => unreachable!("the check never stops the pass"),
+    }
+}
+
+/// [`signal_damage`] with `check` called after every `every` samples: the
+/// pass stops, returning `Ok(None)`, the first time it returns `false` (an
+/// interrupt: the Python binding checks for signals there). The result is
+/// that of [`signal_damage`] bit for bit, whatever `every`.
+pub fn signal_damage_checked(
+    x: &[f64],
+    opts: &Options,
+    model: Option<&DamageModel>,
+    del: Option<DelSum>,
+    every: usize,
+    check: &mut dyn FnMut() -> bool,
+) -> Result<Option<SignalDamage>, Error> {
     let mut counter = Counter::new(opts)?;
     let curve = model.map(|m| (m.curve.resolved(), m.mean_correction));
     let mut sum = Sum {
@@ -49,16 +67,21 @@ pub fn signal_damage(
         cycles: 0.0,
         err: None,
     };
-    counter.push_slice(x, &mut |c| sum.add(&c))?;
+    for part in x.chunks(every.max(1)) {
+        counter.push_slice(part, &mut |c| sum.add(&c))?;
+        if part.len() < x.len() && !check() {
+            return Ok(None);
+        }
+    }
     counter.finish(&mut |c| sum.add(&c));
     if let Some(e) = sum.err {
         return Err(e);
     }
-    Ok(SignalDamage {
+    Ok(Some(SignalDamage {
         damage: finite("damage", sum.damage)?,
         del: sum.del.map(|s| s.value()).transpose()?,
         cycles: sum.cycles,
-    })
+    }))
 }
 
 struct Sum {

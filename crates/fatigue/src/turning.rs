@@ -2,6 +2,7 @@
 
 use crate::kernel::{self, BLOCK, Moving, Scratch};
 use crate::{Classes, Error, Options};
+use crate::{classed, skip};
 
 /// A turning point: its value (a class midpoint with classes) and the
 /// 0-based index of its sample.
@@ -131,10 +132,75 @@ impl TurningPoints {
     /// Reads the samples `xs`, as many [`push`](TurningPoints::push)es give
     /// the same turning points and the same state after, bit for bit (an
     /// error names the first bad sample; the samples before it are read).
-    /// The turning points go to `out` a block at a time. Blocks of samples
-    /// are classed and scanned without a data-dependent branch (the block
-    /// kernel); until the gate's first move, sample by sample.
+    /// The turning points go to `out` a block at a time. On classes, only
+    /// the samples that change the gate are read (the class path,
+    /// [`crate::classed`]); on floats, blocks of samples are scanned without
+    /// a data-dependent branch (the block kernel).
     pub(crate) fn push_slice(
+        &mut self,
+        xs: &[f64],
+        scratch: &mut Scratch,
+        out: &mut impl FnMut(&[Point]),
+    ) -> Result<(), Error> {
+        match self.classes {
+            Some(c) if c.count() <= classed::MAX_CLASSES => self.push_classed(xs, &c, scratch, out),
+            _ => self.push_blocks(xs, scratch, out),
+        }
+    }
+
+    /// [`push_slice`](TurningPoints::push_slice) on classes: after each
+    /// sample read, the run of samples that leave the gate as it is (one
+    /// interval of values) is skipped by the vector scan.
+    fn push_classed(
+        &mut self,
+        xs: &[f64],
+        c: &Classes,
+        scratch: &mut Scratch,
+        out: &mut impl FnMut(&[Point]),
+    ) -> Result<(), Error> {
+        let Scratch { tp, class, .. } = scratch;
+        let kernel = class.kernel();
+        let (off, w, n, h) = (c.offset(), c.width(), c.count() as f64, self.hysteresis);
+        // Nothing is skipped before a sample is read here.
+        let (mut lo, mut hi) = (f64::NAN, f64::NAN);
+        tp.clear();
+        let mut i = 0;
+        while i < xs.len() {
+            i += skip::run_inside(kernel, &xs[i..], lo, hi);
+            let Some(&a) = xs.get(i) else { break };
+            // The class test and midpoint of `kernel::classed_prefix`.
+            let t = (a - off) / w;
+            if !(t >= 0.0 && t < n) {
+                out(tp);
+                tp.clear();
+                self.next += i as u64;
+                // The error of the sample, as `push` names it.
+                return self.push(a, &mut |p| out(&[p]));
+            }
+            let j = t as i64 as usize;
+            let p = Point {
+                value: off + (j as f64 + 0.5) * w,
+                index: self.next + i as u64,
+            };
+            self.step(p, &mut |q| tp.push(q));
+            (lo, hi) = class.inside(c, self.state, h, j);
+            i += 1;
+            if tp.len() >= BLOCK {
+                out(tp);
+                tp.clear();
+            }
+        }
+        self.next += xs.len() as u64;
+        out(tp);
+        tp.clear();
+        Ok(())
+    }
+
+    /// [`push_slice`](TurningPoints::push_slice) by the block kernel: until
+    /// the gate's first move sample by sample, then blocks of samples
+    /// classed and scanned without a data-dependent branch. The reference
+    /// of the class path (its tests).
+    pub(crate) fn push_blocks(
         &mut self,
         xs: &[f64],
         scratch: &mut Scratch,
@@ -155,7 +221,7 @@ impl TurningPoints {
             };
             let mut g = Moving { rising, cand };
             let first = self.next;
-            let Scratch { values, tp } = scratch;
+            let Scratch { values, tp, .. } = scratch;
             let (good, v): (usize, &[f64]) = match &self.classes {
                 None => {
                     let n = kernel::finite_prefix(block);

@@ -4,12 +4,14 @@
 
 use envsim::fatigue::{
     Classes, Counter, CounterState, Cycle, DamageModel, DelSum, Error, Knee, LevelCrossings,
-    MeanCorrection, Method, Options, ResidueMethod, SnCurve, TurningPoints, signal_damage,
+    MeanCorrection, Method, Options, ResidueMethod, SignalDamage, SnCurve, TurningPoints,
+    signal_damage, signal_damage_checked,
 };
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::array::Floats;
 use crate::error::{EnvsimError, bad_input};
 use crate::spectral::slice;
 
@@ -76,6 +78,50 @@ fn count(py: Python<'_>, x: &Bound<'_, PyAny>, o: Options) -> PyResult<Vec<Cycle
     let n = xs.len();
     crate::array::compute(py, n, move || envsim::fatigue::rainflow(&xs, &o))?
         .map_err(|e| py_err(e, false))
+}
+
+/// Samples read between two checks for Ctrl-C when the GIL is held.
+const CHECK_EVERY: usize = 1 << 20;
+
+/// The damage sums of `x` in one streaming pass, no cycle list. On classes
+/// a contiguous float64 array is read in place with the GIL held (no other
+/// Python thread can change it meanwhile), checking for signals every
+/// [`CHECK_EVERY`] samples: the class path reads each sample about once, so
+/// the copy the GIL's release needs would cost more than the count
+/// (docs/fatigue.md, "The class path"). Otherwise the array is copied and
+/// counted with the GIL released.
+fn summed(
+    py: Python<'_>,
+    x: &Bound<'_, PyAny>,
+    o: Options,
+    model: Option<DamageModel>,
+    del: Option<DelSum>,
+) -> PyResult<Result<SignalDamage, Error>> {
+    let f = crate::array::floats(x, "x")?;
+    if o.classes.is_some()
+        && let Floats::View(a) = &f
+        && let Ok(xs) = a.as_slice()
+    {
+        let mut interrupt = None;
+        let mut check = || match py.check_signals() {
+            Ok(()) => true,
+            Err(e) => {
+                interrupt = Some(e);
+                false
+            }
+        };
+        let r = signal_damage_checked(xs, &o, model.as_ref(), del, CHECK_EVERY, &mut check);
+        return match (r, interrupt) {
+            (Ok(Some(v)), _) => Ok(Ok(v)),
+            (Err(e), _) => Ok(Err(e)),
+            (Ok(None), Some(i)) => Err(i),
+            (Ok(None), None) => Err(bad_input("internal error: the count stopped")),
+        };
+    }
+    let xs = f.into_vec();
+    crate::array::compute(py, xs.len(), move || {
+        signal_damage(&xs, &o, model.as_ref(), del)
+    })
 }
 
 /// The cycles as a numpy structured array `range, mean, count` (float64),
@@ -162,12 +208,7 @@ fn damage<'py>(
         (None, None) => None,
         _ => return Err(bad_input("del_m and del_n go together")),
     };
-    // One streaming pass, no cycle list (the library's block kernel).
-    let xs = slice(x, "x")?;
-    let r = crate::array::compute(py, xs.len(), move || {
-        signal_damage(&xs, &o, Some(&model), del)
-    })?
-    .map_err(e)?;
+    let r = summed(py, x, o, Some(model), del)?.map_err(e)?;
     let (d, del_value, total) = (r.damage, r.del, r.cycles);
     let out = PyDict::new(py);
     out.set_item("damage", d)?;
@@ -206,11 +247,7 @@ fn damage_equivalent_load(
 ) -> PyResult<f64> {
     let o = options(hysteresis, classes, residue, method)?;
     let sum = DelSum::new(m, n_ref).map_err(|e| py_err(e, false))?;
-    let xs = slice(x, "x")?;
-    let r = crate::array::compute(py, xs.len(), move || {
-        signal_damage(&xs, &o, None, Some(sum))
-    })?
-    .map_err(|e: Error| py_err(e, false))?;
+    let r = summed(py, x, o, None, Some(sum))?.map_err(|e| py_err(e, false))?;
     // Always `Some`: a `DelSum` was given.
     Ok(r.del.unwrap_or(0.0))
 }
