@@ -6,7 +6,10 @@ rainflow + Palmgren-Miner damage (k = 5). rfcnt (C) counts on 100 classes
 floats; fatpack (numpy + Python, `find_rainflow_ranges(x, k=100)`) on the
 same 10**7 samples, unscaled; beside them a pass that only reads the array
 (the floor of any count: memory bandwidth). Then the CLI (`envsim damage`) on CSV files of 10**6 and 10**7 rows:
-wall time and peak RSS (flat memory: the residue is all it holds), and fed
+wall time and peak RSS (flat memory: the residue is all it holds; the row
+counts in FATIGUE_CSV_ROWS, default 10**6,10**7; the issue's 10**8-row file,
+about 2 GB in the temporary directory and deleted after:
+FATIGUE_CSV_ROWS=1000000,10000000,100000000), and fed
 through a pipe by benches/fatigue_stream.py (no file) at the row counts in
 FATIGUE_PIPE_ROWS (default 10**6,10**7; the README's 10**8 row:
 FATIGUE_PIPE_ROWS=1000000,10000000,100000000).
@@ -98,14 +101,19 @@ def main():
 
 def cli(x):
     exe = os.environ.get("ENVSIM_BIN", "envsim")
+    gen = os.path.join(os.path.dirname(os.path.abspath(__file__)), "fatigue_stream.py")
     with tempfile.TemporaryDirectory() as d:
-        for rows in (1_000_000, 10_000_000):
-            if rows > len(x):
-                break
+        for rows in map(int, os.environ.get("FATIGUE_CSV_ROWS", "1000000,10000000").split(",")):
             path = os.path.join(d, f"walk{rows}.csv")
-            with open(path, "w") as f:
-                f.write("fz\n")
-                np.savetxt(f, x[:rows], fmt="%.17g")
+            if rows <= len(x):
+                with open(path, "w") as f:
+                    f.write("fz\n")
+                    np.savetxt(f, x[:rows], fmt="%.17g")
+            else:
+                # Longer than the walk in memory: the stream generator's walk
+                # (about 2 GB at 10**8 rows), deleted with the directory.
+                with open(path, "wb") as f:
+                    subprocess.run([sys.executable, gen, str(rows)], stdout=f, check=True)
             # Peak RSS by /usr/bin/time (the rusage of a child forked from this
             # process would count the parent's pages copied before exec).
             cmd = [exe, "damage", path, "--column", "fz", "--k", "5", "--sd", "1", "--nd", "1e6"]
@@ -115,9 +123,10 @@ def cli(x):
             )
             t = time.perf_counter() - t0
             rss = int(r.stderr.strip().splitlines()[-1]) / 1024
-            print(f"CLI envsim damage, {rows:>9d} rows: {t:6.2f} s, {t / rows * 1e9:6.1f} ns/row, peak RSS {rss:.1f} MB")
+            size = os.path.getsize(path) / 1e9
+            os.remove(path)
+            print(f"CLI envsim damage, {rows:>9d} rows ({size:.2f} GB CSV): {t:6.2f} s, {t / rows * 1e9:6.1f} ns/row, peak RSS {rss:.1f} MB")
             sys.stdout.flush()
-    gen = os.path.join(os.path.dirname(os.path.abspath(__file__)), "fatigue_stream.py")
     for rows in os.environ.get("FATIGUE_PIPE_ROWS", "1000000,10000000").split(","):
         rows = int(rows)
         gen_p = subprocess.Popen([sys.executable, gen, str(rows)], stdout=subprocess.PIPE)

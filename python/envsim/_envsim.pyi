@@ -49,6 +49,10 @@ __all__ = [
     "R0",
     "__version__",
     "_rainflow_chunk",
+    "_rainflow_points",
+    "_rainflow_carry",
+    "_rainflow_stack",
+    "_rainflow_merge",
     "band_rms",
     "cam_params",
     "damage",
@@ -512,6 +516,43 @@ def _rainflow_chunk(
     residue: str = "half",
     method: str = "four-point",
 ) -> tuple[npt.NDArray[np.void], str | None]: ...
+def _rainflow_points(
+    x: npt.ArrayLike,
+    *,
+    first: int,
+    hysteresis: float = 0.0,
+    classes: tuple[int, float, float] | None = None,
+    residue: str = "half",
+    method: str = "four-point",
+) -> bytes: ...
+def _rainflow_carry(
+    x: npt.ArrayLike,
+    points: bytes,
+    carry: bytes | None,
+    *,
+    hysteresis: float = 0.0,
+    classes: tuple[int, float, float] | None = None,
+    residue: str = "half",
+    method: str = "four-point",
+) -> bytes: ...
+def _rainflow_stack(
+    points: bytes,
+    carry: bytes,
+    *,
+    hysteresis: float = 0.0,
+    classes: tuple[int, float, float] | None = None,
+    residue: str = "half",
+    method: str = "four-point",
+) -> bytes: ...
+def _rainflow_merge(
+    stacks: list[bytes],
+    carry: bytes,
+    *,
+    hysteresis: float = 0.0,
+    classes: tuple[int, float, float] | None = None,
+    residue: str = "half",
+    method: str = "four-point",
+) -> npt.NDArray[np.void]: ...
 # --- fatigue: end ---
 
 # --- comfort: begin ---

@@ -15,11 +15,16 @@ Install with ``pip install envsim[dask]``.
   periodograms over their number, equal to ``envsim.welch`` on the whole array
   to rounding.
 
-* :func:`rainflow` counts the chunks one after another, each on a worker,
-  carrying the counter's state (the turning-point gate and the rainflow
-  stack: the residue, a few hundred bytes) from each chunk to the next: the
-  cycles are those of ``envsim.rainflow`` on the whole array, bit for bit and
-  in the same order, whatever the chunking.
+* :func:`rainflow` counts every chunk on a worker at once and merges them
+  exactly: each task finds its chunk's turning points with a fresh detector
+  (``rainflow-points``); a chain of small tasks (``rainflow-carry``) replays
+  the true detector, carrying a few numbers from chunk to chunk, over each
+  chunk's head only, until it meets the fresh one; each chunk's true points
+  are counted on an empty four-point stack with the records of the exact
+  merge (``rainflow-stack``); the driver merges the stacks in order
+  (``envsim::fatigue`` ``chunked`` and ``par_stack``; docs/fatigue.md, "Dask,
+  in parallel"). The cycles are those of ``envsim.rainflow`` on the whole
+  array, bit for bit and in the same order, whatever the chunking.
 
 All work with any scheduler; with ``dask.distributed`` the chunks are
 processed on the workers and only the results travel.
@@ -203,12 +208,30 @@ def welch(
     return f, pxx
 
 
-def _rainflow_step(
-    block: np.ndarray, state: str | None, last: bool, options: dict[str, Any]
-) -> tuple[np.ndarray, str | None]:
-    return _envsim._rainflow_chunk(
-        np.ascontiguousarray(block, dtype=np.float64), state=state, last=last, **options
-    )
+def _rainflow_graph(
+    darr: Any, options: dict[str, Any]
+) -> tuple[list[Any], Any]:
+    """The delayed stage-3 records of every block and the last block's carry
+    (see the module's notes); tasks named ``rainflow-points-…``,
+    ``rainflow-carry-…``, ``rainflow-stack-…``, one of each per block."""
+    blocks = darr.astype(np.float64).to_delayed().ravel()
+    starts = np.concatenate([[0], np.cumsum(darr.chunks[0])[:-1]]).astype(np.int64)
+    token = dask.base.tokenize(darr, sorted(options.items()))
+    carry: Any = None
+    stacks = []
+    for k, (b, first) in enumerate(zip(blocks, starts)):
+        pts = dask.delayed(_envsim._rainflow_points, pure=True)(
+            b, first=int(first), **options, dask_key_name=f"rainflow-points-{token}-{k}"
+        )
+        carry = dask.delayed(_envsim._rainflow_carry, pure=True)(
+            b, pts, carry, **options, dask_key_name=f"rainflow-carry-{token}-{k}"
+        )
+        stacks.append(
+            dask.delayed(_envsim._rainflow_stack, pure=True)(
+                pts, carry, **options, dask_key_name=f"rainflow-stack-{token}-{k}"
+            )
+        )
+    return stacks, carry
 
 
 def rainflow(
@@ -222,11 +245,12 @@ def rainflow(
     """Rainflow cycles of a 1-D dask array, as :func:`envsim.rainflow` on the
     whole array (same structured array, same order, bit for bit).
 
-    The chunks are counted in order, each task going on from the state the
-    previous chunk's task left (see the module's notes); sample indices count
-    from the start of the whole array. Bad options raise
-    :class:`envsim.EnvsimError` at once, bad samples when computed (naming
-    the sample by its index in the whole array).
+    Each block is counted on a worker, all at once; only a few numbers per
+    block travel along the chain from block to block, and the blocks' stacks
+    are merged exactly on the driver (see the module's notes). Sample
+    indices count from the start of the whole array. Bad options raise
+    :class:`envsim.EnvsimError` at once, bad samples when computed (the
+    first bad sample of the whole array, by its index there).
     """
     if darr.ndim != 1:
         raise _envsim.EnvsimError(
@@ -236,15 +260,8 @@ def rainflow(
         hysteresis=hysteresis, classes=classes, residue=residue, method=method
     )
     _envsim.rainflow(np.empty(0), **options)  # the options' errors, now
-    blocks = darr.astype(np.float64).to_delayed().ravel()
-    if len(blocks) == 0:
+    if darr.numblocks[0] == 0 or darr.shape[0] == 0:
         return _envsim.rainflow(np.empty(0), **options)
-    state: Any = None
-    parts = []
-    for i, b in enumerate(blocks):
-        step = dask.delayed(_rainflow_step, nout=2, pure=True)(
-            b, state, i == len(blocks) - 1, options
-        )
-        parts.append(step[0])
-        state = step[1]
-    return np.concatenate(dask.compute(*parts))
+    stacks, carry = _rainflow_graph(darr, options)
+    stacks, last = dask.compute(stacks, carry)
+    return _envsim._rainflow_merge(list(stacks), last, **options)

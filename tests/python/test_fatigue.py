@@ -194,6 +194,59 @@ def test_dask_rainflow_bit_equal_on_a_local_cluster():
             edask.rainflow(da.from_array(bad, chunks=40_000))
 
 
+def test_dask_rainflow_runs_per_block_in_parallel():
+    """One points, carry and stack task per block, run on the workers (the
+    task stream), the result the single pass bit for bit: chunks of one
+    sample, ties, hysteresis and classes; the first bad sample of the whole
+    array named when a later block has one too."""
+    da = pytest.importorskip("dask.array")
+    distributed = pytest.importorskip("dask.distributed")
+    import envsim.dask as edask
+
+    x = walk(3_000, 5)
+    xi = np.round(x * 2) / 2  # ties everywhere
+    cases = (
+        (xi, dict(hysteresis=0.5, classes=_classed(xi, 0.5))),
+        (x, dict(hysteresis=1.3, residue="repeated")),
+        (xi, dict(residue="none")),
+        (x, dict(method="astm")),
+    )
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl, distributed.Client(cl) as client:
+        for sig, kw in cases:
+            one = envsim.rainflow(sig, **kw)
+            for chunks in (1, 7, (1, 1, 2_997, 1), 1_000):
+                d = da.from_array(sig, chunks=chunks)
+                stacks, carry = edask._rainflow_graph(d, kw)
+                keys = [str(k) for k in dask_keys(stacks + [carry])]
+                for stage in ("points", "carry", "stack"):
+                    assert sum(f"rainflow-{stage}-" in k for k in keys) == d.numblocks[0]
+                with distributed.get_task_stream(client) as ts:
+                    got = edask.rainflow(d, **kw)
+                ran = [t["key"] for t in ts.data]
+                if chunks == 1_000:
+                    assert sum("rainflow-points-" in str(k) for k in ran) == 3
+                    assert sum("rainflow-stack-" in str(k) for k in ran) == 3
+                assert got.tobytes() == one.tobytes(), (kw, chunks)
+        bad = x.copy()
+        bad[1_234] = np.nan
+        bad[2_500] = np.inf
+        with pytest.raises(envsim.EnvsimError, match="x\\[1234\\] is not finite"):
+            edask.rainflow(da.from_array(bad, chunks=500))
+        with pytest.raises(envsim.EnvsimError, match="x\\[2999\\] = 100.0 is outside"):
+            cl_ = (100, 1.0, -50.0)
+            out = np.clip(x, -49.0, 49.0)
+            out[2_999] = 100.0
+            edask.rainflow(da.from_array(out, chunks=700), classes=cl_)
+
+
+def dask_keys(delayeds):
+    """Every key of the graphs of ``delayeds``."""
+    keys = set()
+    for d in delayeds:
+        keys |= set(dict(d.__dask_graph__()).keys())
+    return keys
+
+
 def test_level_crossings_brute_force_and_rfcnt():
     """Upward crossings of each interior class boundary: a brute force on the
     classed samples (c[i] < b < c[i+1]) and rfcnt's SLOPES_UP counts."""

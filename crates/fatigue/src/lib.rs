@@ -49,6 +49,7 @@
 #![deny(missing_docs)]
 
 mod astm;
+mod chunked;
 mod classed;
 mod counter;
 mod damage;
@@ -62,6 +63,9 @@ mod skip;
 mod spectra;
 mod turning;
 
+pub use chunked::{
+    Carry, ChunkPoints, ChunkStack, chunk_carry, chunk_points, chunk_stack, merge_chunks,
+};
 pub use counter::{Counter, CounterState, rainflow};
 pub use damage::{
     DamageModel, DelSum, Knee, MeanCorrection, SnCurve, damage, damage_equivalent_load,
@@ -199,6 +203,13 @@ pub enum Error {
         start: u64,
         /// End index of the cycle.
         end: u64,
+    },
+    /// A chunk record (`ChunkPoints`, `Carry`, `ChunkStack` from bytes)
+    /// that is damaged or does not fit.
+    #[error("not a rainflow chunk record: {what}")]
+    Record {
+        /// What is wrong.
+        what: &'static str,
     },
     /// Matrices and crossings need classes.
     #[error("{what} needs classes (class_count, class_width, class_offset)")]

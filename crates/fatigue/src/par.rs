@@ -9,49 +9,23 @@
 //! head of each chunk only, until it meets the fresh one, and the fresh
 //! chunk's later turning points are taken as they are. A chunk where they
 //! never meet is replayed whole: the result is exact either way. The
-//! four-point stack then runs over chunks of the turning points at once and
-//! the chunks are merged exactly ([`crate::par_stack`]); the ASTM stack runs
-//! over the points in order. The cycles, their order and the residue are
+//! four-point stack then runs over every chunk's true points at once (a
+//! fresh stack each) and the chunks are merged exactly
+//! ([`crate::par_stack`]); the ASTM stack runs over the points in order. The cycles, their order and the residue are
 //! those of [`rainflow`](crate::rainflow).
 
 use rayon::prelude::*;
 
-use crate::kernel::Scratch;
-use crate::turning::Gate;
-use crate::{Counter, Cycle, Error, Options, Point, TurningPoints};
+use crate::chunked::{
+    Carry, ChunkPoints, chunk_carry, chunk_points, chunk_stack_fused, merge_chunks,
+};
+use crate::par_stack::FreshStack;
+use crate::{Cycle, Error, Options};
 
-/// One chunk seen by a fresh detector: its turning points, and the
-/// detector's state at the end.
-struct Fresh {
-    points: Vec<Point>,
-    end: Gate,
-}
-
-fn fresh(x: &[f64], first: u64, opts: &Options) -> Result<Fresh, Error> {
-    let mut tp = TurningPoints::new(opts)?.starting_at(first);
-    let mut points = Vec::with_capacity(x.len() / 2 + 2);
-    tp.push_slice(x, &mut Scratch::default(), &mut |p| {
-        points.extend_from_slice(p)
-    })?;
-    Ok(Fresh {
-        points,
-        end: tp.gate(),
-    })
-}
-
-/// The first index of the turning points a detector in state `g` has yet
-/// to give: its candidate's (every point it gave lies before it).
-fn not_yet_given(g: Gate) -> u64 {
-    match g {
-        Gate::Empty => 0,
-        Gate::Undecided(first) => first.index + 1,
-        Gate::Moving(_, cand) => cand.index,
-    }
-}
-
-/// The cycles of `x` as [`rainflow`](crate::rainflow) gives them, with the
-/// turning points found in chunks of `chunk` samples on rayon's threads
-/// (`chunk = 0`: about four chunks per thread, at least 65 536 samples).
+/// The cycles of `x` as [`rainflow`](crate::rainflow) gives them, counted in
+/// chunks of `chunk` samples on rayon's threads (`chunk = 0`: about four
+/// chunks per thread, at least 65 536 samples): the stages of
+/// [`crate::chunked`], the two parallel ones on the chunks at once.
 ///
 /// ```
 /// use envsim_fatigue::{rainflow, rainflow_par, Options};
@@ -66,65 +40,29 @@ pub fn rainflow_par(x: &[f64], opts: &Options, chunk: usize) -> Result<Vec<Cycle
     } else {
         chunk
     };
-    let parts: Vec<Result<Fresh, Error>> = x
+    // Stage 1 with stage 3's stack over all but the first fresh point: what
+    // stage 3 needs when the detectors meet before the second (always
+    // without hysteresis), so that the chunk's points are read once.
+    let four = opts.method == crate::Method::FourPoint;
+    let fresh: Vec<(ChunkPoints, Option<FreshStack>)> = x
         .par_chunks(chunk)
         .enumerate()
-        .map(|(k, c)| fresh(c, (k * chunk) as u64, opts))
+        .map(|(k, c)| {
+            let f = chunk_points(c, (k * chunk) as u64, opts)?;
+            let tail = four.then(|| FreshStack::new(f.points.get(1..).unwrap_or_default()));
+            Ok((f, tail))
+        })
+        .collect::<Result<_, Error>>()?;
+    let mut carries = Vec::with_capacity(fresh.len());
+    let mut carry = Carry::start();
+    for (c, (f, _)) in x.chunks(chunk).zip(&fresh) {
+        carry = chunk_carry(c, f, &carry, opts)?;
+        carries.push(carry.clone());
+    }
+    let stacks: Vec<_> = fresh
+        .into_par_iter()
+        .zip(&carries)
+        .map(|((f, tail), c)| chunk_stack_fused(f, tail, c, opts))
         .collect();
-    let mut fresh_parts = Vec::with_capacity(parts.len());
-    for p in parts {
-        fresh_parts.push(p?);
-    }
-    let mut points: Vec<Point> = Vec::with_capacity(x.len() / 2 + 2);
-    let mut gate = Gate::Empty;
-    for (k, part) in fresh_parts.into_iter().enumerate() {
-        let first = (k * chunk) as u64;
-        if k == 0 {
-            points.extend_from_slice(&part.points);
-            gate = part.end;
-            continue;
-        }
-        let mut truth = TurningPoints::new(opts)?.starting_at(first);
-        truth.set_gate(gate);
-        let mut probe = TurningPoints::new(opts)?.starting_at(first);
-        let xs = &x[k * chunk..(k * chunk + chunk).min(x.len())];
-        let mut met = None;
-        for &v in xs {
-            truth.push(v, &mut |p| points.push(p))?;
-            probe.push(v, &mut |_| {})?;
-            if truth.gate() == probe.gate() {
-                met = Some(not_yet_given(truth.gate()));
-                break;
-            }
-        }
-        match met {
-            Some(from) => {
-                let k = part.points.partition_point(|p| p.index < from);
-                points.extend_from_slice(&part.points[k..]);
-                gate = part.end;
-            }
-            None => gate = truth.gate(),
-        }
-    }
-    let mut counter = Counter::new(opts)?;
-    let mut out = match counter.take_residue() {
-        Some(r) => {
-            // The four-point stack in chunks of `chunk` turning points.
-            let (cycles, r) = crate::par_stack::push_all(r, &points, chunk);
-            counter.set_residue(r);
-            cycles
-        }
-        None => {
-            let mut out = Vec::with_capacity(points.len() / 2 + 8);
-            for p in points {
-                counter.push_point(p, &mut |c| out.push(c));
-            }
-            out
-        }
-    };
-    if let Gate::Moving(_, cand) = gate {
-        counter.push_point(cand, &mut |c| out.push(c));
-    }
-    counter.finish(&mut |c| out.push(c));
-    Ok(out)
+    merge_chunks(opts, &stacks, &carry)
 }

@@ -13,35 +13,33 @@
 //! replayed on the true stack, from the few fresh points between `j` and the
 //! top.
 
-use rayon::prelude::*;
-
 use crate::{Cycle, Point, Residue};
 
 /// One chunk of turning points counted on an empty stack.
+#[derive(Debug, Clone, PartialEq)]
 pub(crate) struct FreshStack {
     /// The cycles, in the order they closed.
-    cycles: Vec<Cycle>,
+    pub(crate) cycles: Vec<Cycle>,
     /// `closed[t]`: cycles closed before push `t` (one more entry at the end).
-    closed: Vec<u32>,
+    pub(crate) closed: Vec<u32>,
     /// `len[t]`: the stack's length after push `t`.
-    len: Vec<u32>,
+    pub(crate) len: Vec<u32>,
     /// `below[t]`: the push whose point lay just below push `t`'s point
     /// after push `t` (`NONE` at the bottom). A point's neighbour below never
     /// changes while it is on the stack, so following `below` from `t` reads
     /// the stack after push `t` downwards: a persistent stack.
-    below: Vec<u32>,
+    pub(crate) below: Vec<u32>,
     /// The stack after the last push.
-    end: Vec<Point>,
+    pub(crate) end: Vec<Point>,
 }
 
 /// No push below (the bottom of the stack).
-const NONE: u32 = u32::MAX;
+pub(crate) const NONE: u32 = u32::MAX;
 
 impl FreshStack {
     /// Counts `points` (a strictly alternating sequence, as the gate gives
     /// them) on an empty stack.
     pub(crate) fn new(points: &[Point]) -> FreshStack {
-        let mut r = Residue::new();
         let n = points.len();
         let mut f = FreshStack {
             cycles: Vec::with_capacity(n / 2 + 2),
@@ -50,19 +48,29 @@ impl FreshStack {
             below: Vec::with_capacity(n),
             end: Vec::new(),
         };
-        // The pushes whose points are on the stack, bottom first.
-        let mut ids: Vec<u32> = Vec::new();
+        // The stack: each point with the push that put it there (the
+        // four-point rule of `Residue::push_reversal`, the ids moved along).
+        let mut s: Vec<(Point, u32)> = Vec::with_capacity(64);
         for (t, &p) in points.iter().enumerate() {
             f.closed.push(f.cycles.len() as u32);
-            r.push_reversal(p, &mut |c| f.cycles.push(c));
-            let l = r.points().len();
-            ids.truncate(l - 1);
-            f.below.push(ids.last().copied().unwrap_or(NONE));
-            ids.push(t as u32);
+            s.push((p, t as u32));
+            while let [.., (a, _), (b, _), (c, _), d] = s[..] {
+                let x = (c.value - b.value).abs();
+                if x <= (b.value - a.value).abs() && x <= (d.0.value - c.value).abs() {
+                    f.cycles.push(Cycle::between(b, c, 1.0));
+                    let m = s.len();
+                    s[m - 3] = d;
+                    s.truncate(m - 2);
+                } else {
+                    break;
+                }
+            }
+            let l = s.len();
+            f.below.push(if l >= 2 { s[l - 2].1 } else { NONE });
             f.len.push(l as u32);
         }
         f.closed.push(f.cycles.len() as u32);
-        f.end = r.into_points();
+        f.end = s.into_iter().map(|(p, _)| p).collect();
         f
     }
 
@@ -130,9 +138,11 @@ pub(crate) fn merge(
 }
 
 /// The four-point stack over `points` (strictly alternating) in chunks of
-/// `chunk` on rayon's threads, merged: the cycles of pushing `points` one by
+/// `chunk` on rayon's threads, merged (the merge's test harness): the cycles of pushing `points` one by
 /// one onto `residue`, in order, and the residue after.
+#[cfg(test)]
 pub(crate) fn push_all(residue: Residue, points: &[Point], chunk: usize) -> (Vec<Cycle>, Residue) {
+    use rayon::prelude::*;
     let fresh: Vec<FreshStack> = points
         .par_chunks(chunk.max(1))
         .map(FreshStack::new)

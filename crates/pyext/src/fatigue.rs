@@ -3,13 +3,16 @@
 //! Glue only: keyword names in, library calls with the GIL released.
 
 use envsim::fatigue::{
+    Carry, ChunkPoints, ChunkStack, chunk_carry, chunk_points, chunk_stack, merge_chunks,
+};
+use envsim::fatigue::{
     Classes, Counter, CounterState, Cycle, DamageModel, DelSum, Error, Knee, LevelCrossings,
     MeanCorrection, Method, Options, ResidueMethod, SignalDamage, SnCurve, TurningPoints,
     signal_damage, signal_damage_checked,
 };
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBytes, PyDict};
 
 use crate::array::Floats;
 use crate::error::{EnvsimError, bad_input};
@@ -336,6 +339,110 @@ fn _rainflow_chunk<'py>(
     Ok((structured(py, &cycles)?, next))
 }
 
+/// Stage 1 of the parallel `envsim.dask.rainflow` (`envsim::fatigue`'s
+/// `chunked` module): the block's turning points by a fresh detector, its
+/// first sample being sample `first` of the whole; a record (bytes).
+#[pyfunction]
+#[pyo3(signature = (x, *, first, hysteresis=0.0, classes=None, residue="half", method="four-point"))]
+#[allow(clippy::too_many_arguments)]
+fn _rainflow_points<'py>(
+    py: Python<'py>,
+    x: &Bound<'py, PyAny>,
+    first: u64,
+    hysteresis: f64,
+    classes: ClassArg,
+    residue: &str,
+    method: &str,
+) -> PyResult<Bound<'py, PyBytes>> {
+    let o = options(hysteresis, classes, residue, method)?;
+    let xs = slice(x, "x")?;
+    let b = crate::array::compute(py, xs.len(), move || {
+        chunk_points(&xs, first, &o).map(|c| c.to_bytes())
+    })?
+    .map_err(|e| py_err(e, false))?;
+    Ok(PyBytes::new(py, &b))
+}
+
+/// Stage 2 (the serial chain): the block `x` with its stage-1 record
+/// `points`, after the blocks whose chain left `carry` (None: the first).
+#[pyfunction]
+#[pyo3(signature = (x, points, carry, *, hysteresis=0.0, classes=None, residue="half", method="four-point"))]
+#[allow(clippy::too_many_arguments)]
+fn _rainflow_carry<'py>(
+    py: Python<'py>,
+    x: &Bound<'py, PyAny>,
+    points: &[u8],
+    carry: Option<&[u8]>,
+    hysteresis: f64,
+    classes: ClassArg,
+    residue: &str,
+    method: &str,
+) -> PyResult<Bound<'py, PyBytes>> {
+    let e = |e| py_err(e, false);
+    let o = options(hysteresis, classes, residue, method)?;
+    let fresh = ChunkPoints::from_bytes(points).map_err(e)?;
+    let prev = match carry {
+        None => Carry::start(),
+        Some(b) => Carry::from_bytes(b).map_err(e)?,
+    };
+    // Read in place with the GIL held: the replay usually stops within a
+    // few samples (where the two detectors meet), a copy would read all.
+    let f = crate::array::floats(x, "x")?;
+    let c = chunk_carry(&f.as_slice(), &fresh, &prev, &o).map_err(e)?;
+    Ok(PyBytes::new(py, &c.to_bytes()))
+}
+
+/// Stage 3: the block's true points (its stage-1 and stage-2 records) on an
+/// empty stack, with the records of the exact merge.
+#[pyfunction]
+#[pyo3(signature = (points, carry, *, hysteresis=0.0, classes=None, residue="half", method="four-point"))]
+#[allow(clippy::too_many_arguments)]
+fn _rainflow_stack<'py>(
+    py: Python<'py>,
+    points: Vec<u8>,
+    carry: Vec<u8>,
+    hysteresis: f64,
+    classes: ClassArg,
+    residue: &str,
+    method: &str,
+) -> PyResult<Bound<'py, PyBytes>> {
+    let o = options(hysteresis, classes, residue, method)?;
+    let b = crate::array::compute(py, points.len() / 16, move || {
+        let fresh = ChunkPoints::from_bytes(&points)?;
+        let carry = Carry::from_bytes(&carry)?;
+        Ok(chunk_stack(fresh, &carry, &o).to_bytes())
+    })?
+    .map_err(|e| py_err(e, false))?;
+    Ok(PyBytes::new(py, &b))
+}
+
+/// Stage 4, on the driver: the cycles of the whole from the blocks' stage-3
+/// records in order and the last block's carry.
+#[pyfunction]
+#[pyo3(signature = (stacks, carry, *, hysteresis=0.0, classes=None, residue="half", method="four-point"))]
+#[allow(clippy::too_many_arguments)]
+fn _rainflow_merge<'py>(
+    py: Python<'py>,
+    stacks: Vec<Vec<u8>>,
+    carry: Vec<u8>,
+    hysteresis: f64,
+    classes: ClassArg,
+    residue: &str,
+    method: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let o = options(hysteresis, classes, residue, method)?;
+    let size = stacks.iter().map(Vec::len).sum::<usize>() / 16;
+    let cycles = crate::array::compute(py, size, move || {
+        let stacks = stacks
+            .iter()
+            .map(|b| ChunkStack::from_bytes(b))
+            .collect::<Result<Vec<_>, Error>>()?;
+        merge_chunks(&o, &stacks, &Carry::from_bytes(&carry)?)
+    })?
+    .map_err(|e| py_err(e, false))?;
+    structured(py, &cycles)
+}
+
 /// Registers the fatigue functions.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rainflow, m)?)?;
@@ -343,5 +450,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(damage_equivalent_load, m)?)?;
     m.add_function(wrap_pyfunction!(level_crossings, m)?)?;
     m.add_function(wrap_pyfunction!(_rainflow_chunk, m)?)?;
+    m.add_function(wrap_pyfunction!(_rainflow_points, m)?)?;
+    m.add_function(wrap_pyfunction!(_rainflow_carry, m)?)?;
+    m.add_function(wrap_pyfunction!(_rainflow_stack, m)?)?;
+    m.add_function(wrap_pyfunction!(_rainflow_merge, m)?)?;
     Ok(())
 }
