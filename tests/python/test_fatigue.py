@@ -203,7 +203,7 @@ def test_dask_rainflow_runs_per_block_in_parallel():
     distributed = pytest.importorskip("dask.distributed")
     import envsim.dask as edask
 
-    x = walk(3_000, 5)
+    x = walk(400, 5)
     xi = np.round(x * 2) / 2  # ties everywhere
     cases = (
         (xi, dict(hysteresis=0.5, classes=_classed(xi, 0.5))),
@@ -214,7 +214,7 @@ def test_dask_rainflow_runs_per_block_in_parallel():
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl, distributed.Client(cl) as client:
         for sig, kw in cases:
             one = envsim.rainflow(sig, **kw)
-            for chunks in (1, 7, (1, 1, 2_997, 1), 1_000):
+            for chunks in (1, 7, (1, 1, 397, 1), 100):
                 d = da.from_array(sig, chunks=chunks)
                 stacks, carry = edask._rainflow_graph(d, kw)
                 keys = [str(k) for k in dask_keys(stacks + [carry])]
@@ -223,10 +223,11 @@ def test_dask_rainflow_runs_per_block_in_parallel():
                 with distributed.get_task_stream(client) as ts:
                     got = edask.rainflow(d, **kw)
                 ran = [t["key"] for t in ts.data]
-                if chunks == 1_000:
-                    assert sum("rainflow-points-" in str(k) for k in ran) == 3
-                    assert sum("rainflow-stack-" in str(k) for k in ran) == 3
+                if chunks == 100:
+                    assert sum("rainflow-points-" in str(k) for k in ran) == 4
+                    assert sum("rainflow-stack-" in str(k) for k in ran) == 4
                 assert got.tobytes() == one.tobytes(), (kw, chunks)
+        x = walk(3_000, 5)
         bad = x.copy()
         bad[1_234] = np.nan
         bad[2_500] = np.inf

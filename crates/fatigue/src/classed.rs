@@ -166,17 +166,61 @@ fn reach(j0: usize, n: usize, down: bool, ok: impl Fn(usize) -> bool) -> usize {
     a
 }
 
+/// Intervals cached for at most this many classes (three of 16 bytes each).
+const RUNS: usize = 1 << 14;
+
 /// The run state of the class path, kept by a counter between slices.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct ClassPath {
     edges: Edges,
     kernel: Option<Kernel>,
+    /// The interval of [`ClassPath::inside`] when the gate's own point (its
+    /// first, or its candidate) is in class `j`: `runs[j][variant]`
+    /// (undecided, rising, falling); NaN: not yet found.
+    runs: Vec<[(f64, f64); 3]>,
 }
 
 impl ClassPath {
-    /// The samples `[lo, hi)` that leave the gate `g` as it is, `j0` a class
-    /// whose midpoint does.
-    pub(crate) fn inside(&mut self, c: &Classes, g: Gate, h: f64, j0: usize) -> (f64, f64) {
+    /// The samples `[lo, hi)` that leave the gate `g` as it is, `j0` the
+    /// class of the sample just read (whose midpoint does). Where that
+    /// sample is the gate's own point the interval depends on the class and
+    /// the gate's variant only (the point's value is the class midpoint),
+    /// and is cached.
+    pub(crate) fn inside(
+        &mut self,
+        c: &Classes,
+        g: Gate,
+        h: f64,
+        j0: usize,
+        index: u64,
+    ) -> (f64, f64) {
+        let variant = match g {
+            Gate::Undecided(p) if p.index == index => Some(0),
+            Gate::Moving(true, p) if p.index == index => Some(1),
+            Gate::Moving(false, p) if p.index == index => Some(2),
+            _ => None,
+        };
+        let Some(v) = variant else {
+            return self.find(c, g, h, j0);
+        };
+        if self.runs.is_empty() && c.count() <= RUNS {
+            self.runs = vec![[(f64::NAN, f64::NAN); 3]; c.count()];
+        }
+        if let Some(r) = self.runs.get(j0)
+            && !r[v].0.is_nan()
+        {
+            return r[v];
+        }
+        let r = self.find(c, g, h, j0);
+        if let Some(slot) = self.runs.get_mut(j0) {
+            slot[v] = r;
+        }
+        r
+    }
+
+    /// [`ClassPath::inside`], found: the no-op classes around `j0`, then
+    /// their edges.
+    fn find(&mut self, c: &Classes, g: Gate, h: f64, j0: usize) -> (f64, f64) {
         let ok = |j: usize| no_op(g, h, c.midpoint(j));
         debug_assert!(ok(j0));
         let n = c.count();

@@ -183,7 +183,7 @@ impl TurningPoints {
                 index: self.next + i as u64,
             };
             self.step(p, &mut |q| tp.push(q));
-            (lo, hi) = class.inside(c, self.state, h, j);
+            (lo, hi) = class.inside(c, self.state, h, j, p.index);
             i += 1;
             if tp.len() >= BLOCK {
                 out(tp);
