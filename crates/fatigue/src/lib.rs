@@ -15,6 +15,10 @@
 //!    [`load_spectrum`].
 //! 4. [`damage`] (Palmgren–Miner on a Basquin [`SnCurve`], three knees, mean
 //!    stress corrections) and [`damage_equivalent_load`].
+//! 5. Chunks that live apart (the blocks of a Dask array): [`chunk_points`]
+//!    per chunk, [`chunk_carry`] from chunk to chunk (a few numbers),
+//!    [`chunk_stack`] per chunk, [`merge_chunks`] once: the single pass's
+//!    cycles bit for bit; [`rainflow_par`] runs the same stages on rayon.
 //!
 //! ## Conventions
 //!

@@ -25,7 +25,8 @@ use crate::{Cycle, Error, Options};
 /// The cycles of `x` as [`rainflow`](crate::rainflow) gives them, counted in
 /// chunks of `chunk` samples on rayon's threads (`chunk = 0`: about four
 /// chunks per thread, at least 65 536 samples): the stages of
-/// [`crate::chunked`], the two parallel ones on the chunks at once.
+/// [`chunk_points`](crate::chunk_points) … [`merge_chunks`](crate::merge_chunks),
+/// the two parallel ones on the chunks at once.
 ///
 /// ```
 /// use envsim_fatigue::{rainflow, rainflow_par, Options};
