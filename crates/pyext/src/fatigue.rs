@@ -3,13 +3,18 @@
 //! Glue only: keyword names in, library calls with the GIL released.
 
 use envsim::fatigue::{
+    Carry, ChunkPoints, ChunkStack, chunk_carry, chunk_points, chunk_stack, merge_chunks,
+};
+use envsim::fatigue::{
     Classes, Counter, CounterState, Cycle, DamageModel, DelSum, Error, Knee, LevelCrossings,
-    MeanCorrection, Method, Options, ResidueMethod, SnCurve, TurningPoints, signal_damage,
+    MeanCorrection, Method, Options, ResidueMethod, SignalDamage, SnCurve, TurningPoints,
+    signal_damage, signal_damage_checked,
 };
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBytes, PyDict};
 
+use crate::array::Floats;
 use crate::error::{EnvsimError, bad_input};
 use crate::spectral::slice;
 
@@ -76,6 +81,50 @@ fn count(py: Python<'_>, x: &Bound<'_, PyAny>, o: Options) -> PyResult<Vec<Cycle
     let n = xs.len();
     crate::array::compute(py, n, move || envsim::fatigue::rainflow(&xs, &o))?
         .map_err(|e| py_err(e, false))
+}
+
+/// Samples read between two checks for Ctrl-C when the GIL is held.
+const CHECK_EVERY: usize = 1 << 20;
+
+/// The damage sums of `x` in one streaming pass, no cycle list. On classes
+/// a contiguous float64 array is read in place with the GIL held (no other
+/// Python thread can change it meanwhile), checking for signals every
+/// [`CHECK_EVERY`] samples: the class path reads each sample about once, so
+/// the copy the GIL's release needs would cost more than the count
+/// (docs/fatigue.md, "The class path"). Otherwise the array is copied and
+/// counted with the GIL released.
+fn summed(
+    py: Python<'_>,
+    x: &Bound<'_, PyAny>,
+    o: Options,
+    model: Option<DamageModel>,
+    del: Option<DelSum>,
+) -> PyResult<Result<SignalDamage, Error>> {
+    let f = crate::array::floats(x, "x")?;
+    if o.classes.is_some()
+        && let Floats::View(a) = &f
+        && let Ok(xs) = a.as_slice()
+    {
+        let mut interrupt = None;
+        let mut check = || match py.check_signals() {
+            Ok(()) => true,
+            Err(e) => {
+                interrupt = Some(e);
+                false
+            }
+        };
+        let r = signal_damage_checked(xs, &o, model.as_ref(), del, CHECK_EVERY, &mut check);
+        return match (r, interrupt) {
+            (Ok(Some(v)), _) => Ok(Ok(v)),
+            (Err(e), _) => Ok(Err(e)),
+            (Ok(None), Some(i)) => Err(i),
+            (Ok(None), None) => Err(bad_input("internal error: the count stopped")),
+        };
+    }
+    let xs = f.into_vec();
+    crate::array::compute(py, xs.len(), move || {
+        signal_damage(&xs, &o, model.as_ref(), del)
+    })
 }
 
 /// The cycles as a numpy structured array `range, mean, count` (float64),
@@ -162,12 +211,7 @@ fn damage<'py>(
         (None, None) => None,
         _ => return Err(bad_input("del_m and del_n go together")),
     };
-    // One streaming pass, no cycle list (the library's block kernel).
-    let xs = slice(x, "x")?;
-    let r = crate::array::compute(py, xs.len(), move || {
-        signal_damage(&xs, &o, Some(&model), del)
-    })?
-    .map_err(e)?;
+    let r = summed(py, x, o, Some(model), del)?.map_err(e)?;
     let (d, del_value, total) = (r.damage, r.del, r.cycles);
     let out = PyDict::new(py);
     out.set_item("damage", d)?;
@@ -206,11 +250,7 @@ fn damage_equivalent_load(
 ) -> PyResult<f64> {
     let o = options(hysteresis, classes, residue, method)?;
     let sum = DelSum::new(m, n_ref).map_err(|e| py_err(e, false))?;
-    let xs = slice(x, "x")?;
-    let r = crate::array::compute(py, xs.len(), move || {
-        signal_damage(&xs, &o, None, Some(sum))
-    })?
-    .map_err(|e: Error| py_err(e, false))?;
+    let r = summed(py, x, o, None, Some(sum))?.map_err(|e| py_err(e, false))?;
     // Always `Some`: a `DelSum` was given.
     Ok(r.del.unwrap_or(0.0))
 }
@@ -299,6 +339,110 @@ fn _rainflow_chunk<'py>(
     Ok((structured(py, &cycles)?, next))
 }
 
+/// Stage 1 of the parallel `envsim.dask.rainflow` (`envsim::fatigue`'s
+/// `chunked` module): the block's turning points by a fresh detector, its
+/// first sample being sample `first` of the whole; a record (bytes).
+#[pyfunction]
+#[pyo3(signature = (x, *, first, hysteresis=0.0, classes=None, residue="half", method="four-point"))]
+#[allow(clippy::too_many_arguments)]
+fn _rainflow_points<'py>(
+    py: Python<'py>,
+    x: &Bound<'py, PyAny>,
+    first: u64,
+    hysteresis: f64,
+    classes: ClassArg,
+    residue: &str,
+    method: &str,
+) -> PyResult<Bound<'py, PyBytes>> {
+    let o = options(hysteresis, classes, residue, method)?;
+    let xs = slice(x, "x")?;
+    let b = crate::array::compute(py, xs.len(), move || {
+        chunk_points(&xs, first, &o).map(|c| c.to_bytes())
+    })?
+    .map_err(|e| py_err(e, false))?;
+    Ok(PyBytes::new(py, &b))
+}
+
+/// Stage 2 (the serial chain): the block `x` with its stage-1 record
+/// `points`, after the blocks whose chain left `carry` (None: the first).
+#[pyfunction]
+#[pyo3(signature = (x, points, carry, *, hysteresis=0.0, classes=None, residue="half", method="four-point"))]
+#[allow(clippy::too_many_arguments)]
+fn _rainflow_carry<'py>(
+    py: Python<'py>,
+    x: &Bound<'py, PyAny>,
+    points: &[u8],
+    carry: Option<&[u8]>,
+    hysteresis: f64,
+    classes: ClassArg,
+    residue: &str,
+    method: &str,
+) -> PyResult<Bound<'py, PyBytes>> {
+    let e = |e| py_err(e, false);
+    let o = options(hysteresis, classes, residue, method)?;
+    let fresh = ChunkPoints::from_bytes(points).map_err(e)?;
+    let prev = match carry {
+        None => Carry::start(),
+        Some(b) => Carry::from_bytes(b).map_err(e)?,
+    };
+    // Read in place with the GIL held: the replay usually stops within a
+    // few samples (where the two detectors meet), a copy would read all.
+    let f = crate::array::floats(x, "x")?;
+    let c = chunk_carry(&f.as_slice(), &fresh, &prev, &o).map_err(e)?;
+    Ok(PyBytes::new(py, &c.to_bytes()))
+}
+
+/// Stage 3: the block's true points (its stage-1 and stage-2 records) on an
+/// empty stack, with the records of the exact merge.
+#[pyfunction]
+#[pyo3(signature = (points, carry, *, hysteresis=0.0, classes=None, residue="half", method="four-point"))]
+#[allow(clippy::too_many_arguments)]
+fn _rainflow_stack<'py>(
+    py: Python<'py>,
+    points: Vec<u8>,
+    carry: Vec<u8>,
+    hysteresis: f64,
+    classes: ClassArg,
+    residue: &str,
+    method: &str,
+) -> PyResult<Bound<'py, PyBytes>> {
+    let o = options(hysteresis, classes, residue, method)?;
+    let b = crate::array::compute(py, points.len() / 16, move || {
+        let fresh = ChunkPoints::from_bytes(&points)?;
+        let carry = Carry::from_bytes(&carry)?;
+        Ok(chunk_stack(fresh, &carry, &o).to_bytes())
+    })?
+    .map_err(|e| py_err(e, false))?;
+    Ok(PyBytes::new(py, &b))
+}
+
+/// Stage 4, on the driver: the cycles of the whole from the blocks' stage-3
+/// records in order and the last block's carry.
+#[pyfunction]
+#[pyo3(signature = (stacks, carry, *, hysteresis=0.0, classes=None, residue="half", method="four-point"))]
+#[allow(clippy::too_many_arguments)]
+fn _rainflow_merge<'py>(
+    py: Python<'py>,
+    stacks: Vec<Vec<u8>>,
+    carry: Vec<u8>,
+    hysteresis: f64,
+    classes: ClassArg,
+    residue: &str,
+    method: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let o = options(hysteresis, classes, residue, method)?;
+    let size = stacks.iter().map(Vec::len).sum::<usize>() / 16;
+    let cycles = crate::array::compute(py, size, move || {
+        let stacks = stacks
+            .iter()
+            .map(|b| ChunkStack::from_bytes(b))
+            .collect::<Result<Vec<_>, Error>>()?;
+        merge_chunks(&o, &stacks, &Carry::from_bytes(&carry)?)
+    })?
+    .map_err(|e| py_err(e, false))?;
+    structured(py, &cycles)
+}
+
 /// Registers the fatigue functions.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rainflow, m)?)?;
@@ -306,5 +450,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(damage_equivalent_load, m)?)?;
     m.add_function(wrap_pyfunction!(level_crossings, m)?)?;
     m.add_function(wrap_pyfunction!(_rainflow_chunk, m)?)?;
+    m.add_function(wrap_pyfunction!(_rainflow_points, m)?)?;
+    m.add_function(wrap_pyfunction!(_rainflow_carry, m)?)?;
+    m.add_function(wrap_pyfunction!(_rainflow_stack, m)?)?;
+    m.add_function(wrap_pyfunction!(_rainflow_merge, m)?)?;
     Ok(())
 }
