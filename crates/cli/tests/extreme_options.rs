@@ -143,20 +143,11 @@ fn base(path: &[String], road: &str, dir: &Path) -> Option<Vec<Vec<String>>> {
             s(&[
                 "road", "iso8608", "--length", "20", "--dx", "0.05", "--class", "C",
             ]),
-            s(&[
-                "road",
-                "iso8608",
-                "--length",
-                "20",
-                "--dx",
-                "0.05",
-                "--class",
-                "C",
-                "--tracks",
-                "2",
-                "--track-width",
-                "1.5",
-            ]),
+            s(
+                &"road iso8608 --length 20 --dx 0.05 --class C --tracks 2 --track-width 1.5"
+                    .split(' ')
+                    .collect::<Vec<_>>(),
+            ),
         ],
         ["road", "step"] => vec![s(&["road", "step", "--height", "0.01"])],
         ["road", "cleat"] => vec![s(&[
@@ -395,6 +386,19 @@ fn every_option_with_extreme_numbers_ends_clearly() {
             }
         }
     }
+    run_all(&cases, |case| {
+        let r = run(&case.args, dir.path());
+        // (the base with the option at 1: refused too when the option does
+        // not apply to this base)
+        let base = &case.args[..case.args.len() - 1];
+        let applies = || run(&with(base, &case.option, "1"), dir.path()).0 != Some(2);
+        judge(case, &r, applies)
+    });
+}
+
+/// Runs `problem` on every case, four at a time, and asserts that none
+/// gave a problem (all of them listed if some did).
+fn run_all<C: Sync>(cases: &[C], problem: impl Fn(&C) -> Option<String> + Sync) {
     let problems = Mutex::new(Vec::new());
     let next = Mutex::new(cases.iter());
     std::thread::scope(|s| {
@@ -404,12 +408,7 @@ fn every_option_with_extreme_numbers_ends_clearly() {
                     let Some(case) = next.lock().unwrap().next() else {
                         break;
                     };
-                    let r = run(&case.args, dir.path());
-                    // (the base with the option at 1: refused too when the
-                    // option does not apply to this base)
-                    let base = &case.args[..case.args.len() - 1];
-                    let applies = || run(&with(base, &case.option, "1"), dir.path()).0 != Some(2);
-                    if let Some(p) = judge(case, &r, applies) {
+                    if let Some(p) = problem(case) {
                         problems.lock().unwrap().push(p);
                     }
                 }
@@ -481,28 +480,7 @@ fn every_file_input_is_read_with_a_bound() {
     // (every file option of `simulate`, `fmu`, `vehicle`, … and every
     // command that reads a road)
     assert!(cases.len() >= 20, "{cases:?}");
-    let problems = Mutex::new(Vec::new());
-    let next = Mutex::new(cases.iter());
-    std::thread::scope(|s| {
-        for _ in 0..4 {
-            s.spawn(|| {
-                loop {
-                    let Some(args) = next.lock().unwrap().next() else {
-                        break;
-                    };
-                    if let Some(p) = judge_zero(args, &run_capped(args, dir.path())) {
-                        problems.lock().unwrap().push(p);
-                    }
-                }
-            });
-        }
+    run_all(&cases, |args| {
+        judge_zero(args, &run_capped(args, dir.path()))
     });
-    let problems = problems.into_inner().unwrap();
-    assert!(
-        problems.is_empty(),
-        "{} of {} runs:\n{}",
-        problems.len(),
-        cases.len(),
-        problems.join("\n")
-    );
 }
