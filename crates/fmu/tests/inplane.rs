@@ -8,36 +8,11 @@ use std::path::PathBuf;
 use envsim::envelope::{EnvelopeSpec, ModelKind};
 use envsim::setup::{InPlaneSpec, SimulationSpec, TyreSource};
 use envsim_fmu::Instance;
-use envsim_fmu::vars::{Kind, Value, index};
+use envsim_fmu::vars::Value;
 use envsim_ringmodel::{InPlaneParams, Integrator};
 
-const ROAD: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/data/road.csv");
-const V: f64 = 20.0;
-
-fn vr(name: &str) -> u32 {
-    index(name) as u32
-}
-
-fn real(f: &mut Instance, name: &str) -> f64 {
-    match f.get(vr(name), Kind::Real).unwrap() {
-        Value::Real(r) => *r,
-        v => panic!("{name}: {v:?}"),
-    }
-}
-
-/// The road's heights (x,z after '#' comments) and its spacing.
-fn road_z() -> (f64, Vec<f64>) {
-    let text = std::fs::read_to_string(ROAD).unwrap();
-    let rows: Vec<(f64, f64)> = text
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.starts_with('x'))
-        .map(|l| {
-            let (a, b) = l.split_once(',').unwrap();
-            (a.parse().unwrap(), b.parse().unwrap())
-        })
-        .collect();
-    (rows[1].0 - rows[0].0, rows.iter().map(|r| r.1).collect())
-}
+mod common;
+use common::{V, real, rel, road_z, vr};
 
 /// The TNO in-plane parameters with a rim too heavy to change its spin
 /// (1e30 kg m²: `Ω̇_r h` is below the last bit of `Ω_r`), so the free-rolling
@@ -50,25 +25,17 @@ fn heavy_rim(dir: &tempfile::TempDir) -> PathBuf {
     path
 }
 
+/// The instance at rest, the rim at its free-rolling spin.
 fn instance(tyre: &str, in_plane: bool, integrator: &str) -> Instance {
-    let mut f = Instance::new(None);
-    f.set(vr("road"), Value::String(ROAD.into())).unwrap();
-    f.set(vr("tyre"), Value::String(tyre.into())).unwrap();
-    f.set(vr("in_plane"), Value::Boolean(in_plane)).unwrap();
-    f.set(vr("integrator"), Value::String(integrator.into()))
-        .unwrap();
-    f.set(vr("vx"), Value::Real(V)).unwrap();
-    f.enter_initialization().unwrap();
-    f.exit_initialization().unwrap();
-    let z0 = real(&mut f, "z_static");
-    f.set(vr("z"), Value::Real(z0)).unwrap();
-    let omega = real(&mut f, "omega_free");
-    f.set(vr("omega"), Value::Real(omega)).unwrap();
-    f
-}
-
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs().max(1.0)
+    common::rolling(
+        &[
+            ("tyre", Value::String(tyre.into())),
+            ("in_plane", Value::Boolean(in_plane)),
+            ("integrator", Value::String(integrator.into())),
+            ("vx", Value::Real(V)),
+        ],
+        1.0,
+    )
 }
 
 /// Drives `f` along the road at `V` (x = V t, step dx/V) and returns the

@@ -4,56 +4,27 @@
 
 use envsim::envelope::{EnvelopeSpec, ModelKind};
 use envsim::setup::SimulationSpec;
-use envsim_fmu::vars::{Kind, Value, index};
+use envsim_fmu::vars::{Kind, Value};
 use envsim_fmu::{Error, Instance};
 use envsim_ringmodel::{CornerRoad, CornerTop, MAX_MASSES, Model, TyreParams};
 
-const ROAD: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/data/road.csv");
+mod common;
+use common::{ROAD, V, on_road, real, rel, road_z, vr};
+
 const CRG: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/../../examples/data/belgian_block.crg"
 );
-const V: f64 = 20.0;
 
-fn vr(name: &str) -> u32 {
-    index(name) as u32
-}
-
-fn real(f: &mut Instance, name: &str) -> f64 {
-    match f.get(vr(name), Kind::Real).unwrap() {
-        Value::Real(r) => *r,
-        v => panic!("{name}: {v:?}"),
-    }
-}
-
-/// The road's heights, read here on their own (x,z after '#' comments).
-fn road_z() -> (f64, Vec<f64>) {
-    let text = std::fs::read_to_string(ROAD).unwrap();
-    let rows: Vec<(f64, f64)> = text
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.starts_with('x'))
-        .map(|l| {
-            let (a, b) = l.split_once(',').unwrap();
-            (a.parse().unwrap(), b.parse().unwrap())
-        })
-        .collect();
-    (rows[1].0 - rows[0].0, rows.iter().map(|r| r.1).collect())
-}
-
+/// The instance of envelope `model` at speed `vx`, at rest on the road.
 fn initialised(model: &str, vx: f64) -> Instance {
-    let mut f = Instance::new(None);
-    f.set(vr("road"), Value::String(ROAD.into())).unwrap();
-    f.set(vr("model"), Value::String(model.into())).unwrap();
-    f.set(vr("vx"), Value::Real(vx)).unwrap();
-    f.enter_initialization().unwrap();
-    f.exit_initialization().unwrap();
-    let z0 = real(&mut f, "z_static");
-    f.set(vr("z"), Value::Real(z0)).unwrap();
-    f
-}
-
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs().max(1.0)
+    on_road(
+        ROAD,
+        &[
+            ("model", Value::String(model.into())),
+            ("vx", Value::Real(vx)),
+        ],
+    )
 }
 
 #[test]
@@ -157,12 +128,8 @@ fn a_moving_wheel_centre_follows_an_independent_rk4() {
         text.push_str(&format!("{},0\n", i as f64 * 0.01));
     }
     std::fs::write(&flat, text).unwrap();
-    let mut f = Instance::new(None);
-    f.set(vr("road"), Value::String(flat.to_string_lossy().into()))
-        .unwrap();
-    f.set(vr("vx"), Value::Real(V)).unwrap();
-    f.enter_initialization().unwrap();
-    f.exit_initialization().unwrap();
+    // (at rest at z_static; each step below sets z)
+    let mut f = on_road(&flat.to_string_lossy(), &[("vx", Value::Real(V))]);
     let z0 = real(&mut f, "z_static");
     let h = 1e-4;
     let (amp, freq) = (0.004, 15.0);
@@ -305,15 +272,8 @@ fn bad_input_is_an_error_naming_it() {
 
 #[test]
 fn the_crg_long_section_runs() {
-    let mut f = Instance::new(None);
-    f.set(vr("road"), Value::String(CRG.into())).unwrap();
-    f.set(vr("vx"), Value::Real(10.0)).unwrap();
-    f.set(vr("x"), Value::Real(730.0)).unwrap();
-    f.enter_initialization().unwrap();
-    f.exit_initialization().unwrap();
     let x0 = 730.0;
-    let z0 = real(&mut f, "z_static");
-    f.set(vr("z"), Value::Real(z0)).unwrap();
+    let mut f = on_road(CRG, &[("vx", Value::Real(10.0)), ("x", Value::Real(x0))]);
     f.set(vr("x"), Value::Real(x0)).unwrap();
     let h = 1e-3;
     let mut fmax = 0.0f64;
@@ -355,16 +315,15 @@ fn dec3d_on_the_grid_equals_the_grid_run() {
     want.extend(run.finish().unwrap().iter().map(|r| r[col]));
     assert_eq!(want.len(), road.nu());
 
-    let mut f = Instance::new(None);
-    f.set(vr("road"), Value::String(CRG.into())).unwrap();
-    f.set(vr("model"), Value::String("dec3d".into())).unwrap();
-    f.set(vr("v_lateral"), Value::Real(v)).unwrap();
-    f.set(vr("vx"), Value::Real(10.0)).unwrap();
-    f.set(vr("x"), Value::Real(u0)).unwrap();
-    f.enter_initialization().unwrap();
-    f.exit_initialization().unwrap();
-    let z0 = real(&mut f, "z_static");
-    f.set(vr("z"), Value::Real(z0)).unwrap();
+    let mut f = on_road(
+        CRG,
+        &[
+            ("model", Value::String("dec3d".into())),
+            ("v_lateral", Value::Real(v)),
+            ("vx", Value::Real(10.0)),
+            ("x", Value::Real(u0)),
+        ],
+    );
     let h = du / 10.0;
     let mut worst = rel(real(&mut f, "fz"), want[0]);
     for (i, w) in want.iter().enumerate().skip(1) {
@@ -402,16 +361,14 @@ fn the_contact_law_keeps_the_speed_of_initialisation() {
         .collect();
     std::fs::write(&road, format!("x,z\n{rows}")).unwrap();
     let start = |vx: f64| {
-        let mut f = Instance::new(None);
-        f.set(vr("road"), Value::String(road.to_str().unwrap().into()))
-            .unwrap();
-        f.set(vr("tyre"), Value::String(tir_path.to_str().unwrap().into()))
-            .unwrap();
-        f.set(vr("vx"), Value::Real(vx)).unwrap();
-        f.enter_initialization().unwrap();
-        f.exit_initialization().unwrap();
+        let mut f = on_road(
+            road.to_str().unwrap(),
+            &[
+                ("tyre", Value::String(tir_path.to_str().unwrap().into())),
+                ("vx", Value::Real(vx)),
+            ],
+        );
         let z0 = real(&mut f, "z_static");
-        f.set(vr("z"), Value::Real(z0)).unwrap();
         (f, z0)
     };
     let (mut slow, z_slow) = start(5.0);

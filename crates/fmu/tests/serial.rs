@@ -2,36 +2,23 @@
 //! the same and in a fresh instance; every truncation and every flipped
 //! byte of the buffer is refused with an error, never read.
 
-use envsim_fmu::vars::{Kind, Value, index};
+use envsim_fmu::vars::Value;
 use envsim_fmu::{Instance, Snapshot};
 
-const ROAD: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/data/road.csv");
-const V: f64 = 20.0;
+mod common;
+use common::{V, real, vr};
+
 const H: f64 = 5e-4;
 
-fn vr(name: &str) -> u32 {
-    index(name) as u32
-}
-
-fn real(f: &mut Instance, name: &str) -> f64 {
-    match f.get(vr(name), Kind::Real).unwrap() {
-        Value::Real(r) => *r,
-        v => panic!("{name}: {v:?}"),
-    }
-}
-
+/// The instance at rest, the rim 1 % below its free-rolling spin.
 fn initialised(in_plane: bool) -> Instance {
-    let mut f = Instance::new(None);
-    f.set(vr("road"), Value::String(ROAD.into())).unwrap();
-    f.set(vr("in_plane"), Value::Boolean(in_plane)).unwrap();
-    f.set(vr("vx"), Value::Real(V)).unwrap();
-    f.enter_initialization().unwrap();
-    f.exit_initialization().unwrap();
-    let z0 = real(&mut f, "z_static");
-    f.set(vr("z"), Value::Real(z0)).unwrap();
-    let omega = real(&mut f, "omega_free");
-    f.set(vr("omega"), Value::Real(0.99 * omega)).unwrap();
-    f
+    common::rolling(
+        &[
+            ("in_plane", Value::Boolean(in_plane)),
+            ("vx", Value::Real(V)),
+        ],
+        0.99,
+    )
 }
 
 /// Steps `from..to` along the road with a bouncing wheel centre; the
