@@ -200,14 +200,13 @@ mod tests {
     use super::*;
     use crate::{AxleStepper, InPlaneParams, Method, Model, Rk4, State, TyreParams};
 
-    /// The wheel centre at the host's points `t_k = k H`: a 1 mm, 25 Hz
-    /// bounce, linear between them (as a host's inputs move it).
-    fn axle(k: usize, big_h: f64) -> AxleMotion {
+    /// The wheel centre `t` after the host's point `t_k = k H`: a 1 mm,
+    /// 25 Hz bounce at those points, linear between them (as a host's
+    /// inputs move it).
+    fn axle(k: usize, big_h: f64, t: f64) -> AxleMotion {
         let z = |k: usize| 0.001 * (2.0 * std::f64::consts::PI * 25.0 * k as f64 * big_h).sin();
-        AxleMotion {
-            z: z(k),
-            v: (z(k + 1) - z(k)) / big_h,
-        }
+        let v = (z(k + 1) - z(k)) / big_h;
+        AxleMotion { z: z(k) + v * t, v }
     }
 
     const BIG_H: f64 = 1e-3;
@@ -222,12 +221,8 @@ mod tests {
         let s = AxleStepper::new(&model, integrator, h, limit).unwrap();
         let mut state = State::rest();
         for k in 0..HOST_STEPS {
-            let a = axle(k, BIG_H);
             for j in 0..m {
-                let at = AxleMotion {
-                    z: a.z + a.v * (j as f64 * h),
-                    v: a.v,
-                };
+                let at = axle(k, BIG_H, j as f64 * h);
                 s.step(&mut state, at, RoadSample::default(), RoadSample::default())
                     .unwrap();
             }
@@ -247,12 +242,8 @@ mod tests {
         let mut y = model.equilibrium(0.0).unwrap();
         let omega = 0.98 * y[idx::OR];
         for k in 0..HOST_STEPS {
-            let a = axle(k, BIG_H);
             for j in 0..m {
-                let at = AxleMotion {
-                    z: a.z + a.v * (j as f64 * h),
-                    v: a.v,
-                };
+                let at = axle(k, BIG_H, j as f64 * h);
                 s.step(
                     &mut y,
                     at,
@@ -263,7 +254,7 @@ mod tests {
                 .unwrap();
             }
         }
-        s.forces(&y, axle(HOST_STEPS, BIG_H), RoadSample::default(), 0.0)
+        s.forces(&y, axle(HOST_STEPS, BIG_H, 0.0), RoadSample::default(), 0.0)
             .fx
     }
 
