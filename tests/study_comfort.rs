@@ -9,7 +9,7 @@ use envsim::ringmodel::SimOptions;
 use envsim::road::IsoClass;
 use envsim::road::iso8608::{Iso8608Params, generate};
 use envsim::study::StudyConfig;
-use envsim::study::comfort::{SEEDS, SPEEDS, compute, markdown, table};
+use envsim::study::comfort::{SPEEDS, compute, markdown, table};
 
 #[test]
 fn runs_match_the_streamed_pipeline_and_the_tables_hold_only_valid_runs() {
@@ -20,7 +20,7 @@ fn runs_match_the_streamed_pipeline_and_the_tables_hold_only_valid_runs() {
     };
     let f_static = cfg.vehicle.static_load();
     let rc = compute(&cfg, f_static).unwrap();
-    assert_eq!(rc.runs.len(), SEEDS as usize * 3 * SPEEDS.len());
+    assert_eq!(rc.runs.len(), cfg.realisations * 3 * SPEEDS.len());
     // One run by another path.
     let run = rc
         .runs

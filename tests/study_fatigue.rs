@@ -7,7 +7,7 @@ use envsim::fatigue::{Options, rainflow};
 use envsim::ringmodel::{Model, RoadSample, SimOptions, Simulator};
 use envsim::road::{Iso8608Params, IsoClass, iso8608};
 use envsim::study::StudyConfig;
-use envsim::study::fatigue::{self, N_REF, SEEDS, SLOPES, SPEEDS};
+use envsim::study::fatigue::{self, N_REF, SLOPES, SPEEDS};
 use envsim::study::table::Cell;
 
 #[test]
@@ -21,8 +21,8 @@ fn a_fatigue_run_recomputed_by_hand() {
     };
     let f_static = cfg.vehicle.static_load();
     let f = fatigue::compute(&cfg, f_static).unwrap();
-    assert_eq!(f.runs.len(), (SEEDS as usize) * SPEEDS.len() * 3);
-    assert_eq!(f.seeds[0].1.len(), SEEDS as usize);
+    assert_eq!(f.runs.len(), cfg.realisations * SPEEDS.len() * 3);
+    assert_eq!(f.seeds[0].1.len(), cfg.realisations);
     let (s, speed) = (2u64, 20.0);
     let run = f
         .runs
@@ -47,18 +47,8 @@ fn a_fatigue_run_recomputed_by_hand() {
         .map(|(&w, &beta)| sim.push(RoadSample { w, beta }).unwrap().f_axle)
         .skip(first)
         .collect();
-    let cycles = rainflow(&axle, &Options::default()).unwrap();
     for (j, &k) in SLOPES.iter().enumerate() {
-        let d: f64 = cycles
-            .iter()
-            .map(|c| c.count * (c.range() / 2.0).powi(k as i32))
-            .sum();
-        let del = (cycles
-            .iter()
-            .map(|c| c.count * c.range().powi(k as i32))
-            .sum::<f64>()
-            / N_REF)
-            .powf(1.0 / k);
+        let (d, del) = by_hand(&axle, k);
         assert!(
             (run.damage[j] - d).abs() <= 1e-12 * d,
             "k {k}: {} vs {d}",

@@ -158,7 +158,8 @@ pub fn compute(cfg: &StudyConfig, f_static: f64) -> Result<Belgian, Error> {
     })
 }
 
-fn color(model: &str) -> Rgb {
+/// The colour of `model` in the study's figures (the block's and the car's).
+pub(crate) fn color(model: &str) -> Rgb {
     match model {
         "scp" => SCP_COLOR,
         "rwf" => RWF_COLOR,

@@ -41,8 +41,6 @@ use crate::setup::SimulationSpec;
 pub const PRESET: &str = "sedan";
 /// Speeds, m/s.
 pub const SPEEDS: [f64; 3] = [10.0, 20.0, 30.0];
-/// Road realisations per ISO class.
-pub const SEEDS: u64 = 8;
 /// Longest ISO road, m (at most the study's road length).
 pub const LENGTH: f64 = 100.0;
 /// The envelopes on the measured block: the 2-D ones along each wheel
@@ -129,6 +127,8 @@ pub struct CarStudy {
     pub dx: f64,
     /// The seeds of each class's realisations.
     pub seeds: Vec<(IsoClass, Vec<u64>)>,
+    /// Road realisations per ISO class ([`StudyConfig::realisations`]).
+    pub realisations: usize,
 }
 
 /// The car run of `model` at `speed`: [`PRESET`] with the default seat,
@@ -166,7 +166,7 @@ pub fn roads(cfg: &StudyConfig) -> Vec<(IsoClass, u64)> {
         .iter()
         .enumerate()
         .filter(|(_, c)| matches!(c, IsoClass::B | IsoClass::D))
-        .flat_map(|(i, &c)| (0..SEEDS).map(move |s| (c, seed(cfg, i, s))))
+        .flat_map(|(i, &c)| (0..cfg.realisations as u64).map(move |s| (c, seed(cfg, i, s))))
         .collect()
 }
 
@@ -341,6 +341,7 @@ pub fn compute(cfg: &StudyConfig) -> Result<CarStudy, Error> {
         belgian_length: block_len - wheelbase - belgian::LEAD_IN,
         dx: cfg.dx,
         seeds,
+        realisations: cfg.realisations,
     })
 }
 

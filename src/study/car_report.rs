@@ -4,19 +4,16 @@
 use std::fmt::Write as _;
 
 use super::Error;
+use super::belgian::color;
 use super::car::{
-    CRG_MODELS, CarRoad, CarRun, CarStudy, Comparison, FZ, Metric, PRESET, SEEDS, SPEEDS, compare,
-    mean_sd,
+    CRG_MODELS, CarRoad, CarRun, CarStudy, Comparison, FZ, Metric, PRESET, SPEEDS, compare, mean_sd,
 };
 use super::engine::MODELS;
 use super::fatigue::{N_REF, SLOPES};
 use super::physics::{AVAILABLE_DEFLECTION, MAX_AIRBORNE};
-use super::plot::{DEC_COLOR, LinePlot, RWF_COLOR, Rgb, SCP_COLOR, Series};
+use super::plot::{LinePlot, Series};
 use super::table::{Cell, Table, format_sig};
 use super::verdicts::{AGREEMENT, MIN_VALID, Verdict};
-
-/// Colour of `dec3d` (as in the Belgian-block section).
-const DEC3D_COLOR: Rgb = (148, 103, 189);
 
 /// The section's roads, in table order.
 fn roads(s: &CarStudy) -> Vec<CarRoad> {
@@ -193,15 +190,6 @@ pub fn word(v: Verdict) -> &'static str {
     }
 }
 
-fn color(model: &str) -> Rgb {
-    match model {
-        "scp" => SCP_COLOR,
-        "rwf" => RWF_COLOR,
-        "dec" => DEC_COLOR,
-        _ => DEC3D_COLOR,
-    }
-}
-
 /// The figures: name, y label, log y, metric.
 const FIGURES: [(&str, &str, bool, Metric); 2] = [
     ("car_seat_aw", "seat a_w [m/s²]", false, Metric::SeatAw),
@@ -294,7 +282,7 @@ pub fn markdown(s: &CarStudy) -> String {
          its four wheels each on the vertical rigid ring behind one envelope, on the measured Belgian block \
          (examples/data/belgian_block.crg, the wheel paths at ±T/2 of the centre line, {} m analysed after a 1 m \
          lead-in; `dec3d` across each tyre's width) and on ISO B and D two-track roads (`envsim road iso8608 \
-         --tracks 2 --track-width` the car's front track, dx = {} m, {} m analysed after the lead-in, {SEEDS} \
+         --tracks 2 --track-width` the car's front track, dx = {} m, {} m analysed after the lead-in, {} \
          realisations per class, seeds below), at {} m/s. Per run: the peak and the r.m.s. of `fz − F_static` of \
          each wheel, the front-left knuckle damage from `fz_fl` (the fatigue section's counting, unit elementary \
          curve, k = {} and {}; DEL at {} cycles), the seat's Wk-weighted `a_w`. A run is **valid** when the \
@@ -305,6 +293,7 @@ pub fn markdown(s: &CarStudy) -> String {
         format_sig(s.belgian_length, 3),
         format_sig(s.dx, 3),
         format_sig(s.iso_length, 3),
+        s.realisations,
         SPEEDS.map(|v| format_sig(v, 3)).join(", "),
         SLOPES[0],
         SLOPES[1],

@@ -137,12 +137,9 @@ fn a_rough_fast_run_is_invalid() {
     assert!(!m.valid());
 }
 
-/// Synthetic runs: SCP within 1 % of DEC on seven realisations; on an
-/// eighth, SCP twice DEC. The finding is "same" while that run is outside
-/// the model and changes once it is counted.
-#[test]
-fn invalid_runs_are_out_of_the_finding() {
-    let base = CarMetrics {
+/// The metrics of one run inside the model (the synthetic runs' base).
+fn valid_metrics() -> CarMetrics {
+    CarMetrics {
         peak: [5000.0; 4],
         rms_dyn: [300.0; 4],
         damage: [1e20, 1e30],
@@ -150,7 +147,15 @@ fn invalid_runs_are_out_of_the_finding() {
         a_w: 0.5,
         max_deflection: 0.03,
         airborne: 0.0,
-    };
+    }
+}
+
+/// Synthetic runs: SCP within 1 % of DEC on seven realisations; on an
+/// eighth, SCP twice DEC. The finding is "same" while that run is outside
+/// the model and changes once it is counted.
+#[test]
+fn invalid_runs_are_out_of_the_finding() {
+    let base = valid_metrics();
     let mut runs = Vec::new();
     for s in 0..8u64 {
         let f = if s == 7 { 2.0 } else { 1.0 + 0.001 * s as f64 };
@@ -175,6 +180,7 @@ fn invalid_runs_are_out_of_the_finding() {
         belgian_length: 6.0,
         dx: 0.005,
         seeds: vec![(IsoClass::B, (0..8).collect())],
+        realisations: 8,
     };
     let road = CarRoad::Iso(IsoClass::B);
     let c = compare(&study, road, 20.0, Metric::SeatAw, "scp");
@@ -197,15 +203,7 @@ fn invalid_runs_are_out_of_the_finding() {
 /// in `car_runs.csv`.
 #[test]
 fn tables_say_n_a_where_nothing_is_valid() {
-    let m = CarMetrics {
-        peak: [5000.0; 4],
-        rms_dyn: [300.0; 4],
-        damage: [1e20, 1e30],
-        del: [800.0; 2],
-        a_w: 0.5,
-        max_deflection: 0.03,
-        airborne: 0.0,
-    };
+    let m = valid_metrics();
     let bad = CarMetrics {
         airborne: 0.3,
         ..m.clone()
@@ -232,6 +230,7 @@ fn tables_say_n_a_where_nothing_is_valid() {
         belgian_length: 6.0,
         dx: 0.005,
         seeds: vec![(IsoClass::B, vec![1])],
+        realisations: 1,
     };
     let t = crate::study::car_report::tables(&s);
     let csv: Vec<String> = t.iter().map(|t| t.to_csv().unwrap()).collect();

@@ -1,6 +1,7 @@
 //! The study's "Ride comfort" section: what the occupant of the quarter car
 //! feels (ISO 2631-1) on ISO 8608 B and D roads at 10, 20 and 30 m/s behind
-//! each envelope, with the run-to-run spread over [`SEEDS`] road seeds.
+//! each envelope, with the run-to-run spread over [`StudyConfig::realisations`] road seeds
+//! (seeds `1 ..= realisations`).
 //!
 //! Each run is the study's chain (road → envelope → the vehicle), the body's
 //! acceleration `a_<first mass>` (the quarter car's `a_body`) weighted by Wk
@@ -22,8 +23,6 @@ use super::{Error, par};
 
 /// Speeds of the section, m/s.
 pub const SPEEDS: [f64; 3] = [10.0, 20.0, 30.0];
-/// Road seeds per class (1 ..= SEEDS).
-pub const SEEDS: u64 = 8;
 /// Longest road of the section, m (shorter if the study's roads are, but
 /// never below the lead-in plus 2 s at 30 m/s).
 pub const MAX_LENGTH: f64 = 120.0;
@@ -59,6 +58,9 @@ pub struct RideComfort {
     pub length: f64,
     /// The body's column name.
     pub body: String,
+    /// Road seeds per class ([`StudyConfig::realisations`]): seeds
+    /// `1 ..= realisations`.
+    pub realisations: usize,
 }
 
 /// Runs the section (B and D among the study's classes).
@@ -75,7 +77,7 @@ pub fn compute(cfg: &StudyConfig, f_static: f64) -> Result<RideComfort, Error> {
         .copied()
         .filter(|c| matches!(c, IsoClass::B | IsoClass::D))
     {
-        for seed in 1..=SEEDS {
+        for seed in 1..=cfg.realisations as u64 {
             for model in MODELS {
                 cases.push((class, seed, model));
             }
@@ -127,6 +129,7 @@ pub fn compute(cfg: &StudyConfig, f_static: f64) -> Result<RideComfort, Error> {
         runs: per_road.into_iter().flatten().collect(),
         length,
         body,
+        realisations: cfg.realisations,
     })
 }
 
@@ -164,7 +167,7 @@ fn groups(rc: &RideComfort) -> Vec<(IsoClass, f64)> {
 /// Per seed where all three runs are valid: the spread `(max − min)/min` of
 /// their `a_w`, %.
 fn model_spread(rc: &RideComfort, class: IsoClass, speed: f64) -> Vec<f64> {
-    (1..=SEEDS)
+    (1..=rc.realisations as u64)
         .filter_map(|seed| {
             let runs: Vec<&ComfortRun> = rc
                 .runs
@@ -238,7 +241,7 @@ pub fn markdown(rc: &RideComfort) -> String {
          {} m (the lead-in excluded) behind each envelope, {} road seeds per class. Median and 90 % interval \
          (5 % to 95 % over the seeds) of the valid runs only (deflection below the rim, at most 5 % of the \
          time in the air); the Annex C band of the median (`ride_comfort.csv`).\n\n",
-        rc.body, rc.length, SEEDS
+        rc.body, rc.length, rc.realisations
     ));
     md.push_str("| class | speed (m/s) | model | valid | a_w median (m/s²) | a_w 90 % interval | VDV median (m/s^1.75) | comfort |\n");
     md.push_str("|---|---|---|---|---|---|---|---|\n");
@@ -247,7 +250,7 @@ pub fn markdown(rc: &RideComfort) -> String {
         let c = |i: usize| match &row[i] {
             Cell::Text(s) => s.clone(),
             Cell::Num(v) => format!("{v:.3}"),
-            Cell::Int(n) => format!("{n}/{SEEDS}"),
+            Cell::Int(n) => format!("{n}/{}", rc.realisations),
         };
         let speed = match &row[1] {
             Cell::Num(v) => format!("{v}"),

@@ -494,3 +494,7 @@ mod tests {
         assert!(matches!(e, Error::Config { field: "out", .. }), "{e}");
     }
 }
+
+#[cfg(test)]
+#[path = "realisations_tests.rs"]
+mod realisations_tests;

@@ -21,8 +21,6 @@ use super::{Error, par, physics};
 
 /// Speeds of the fatigue runs, m/s.
 pub const SPEEDS: [f64; 3] = [10.0, 20.0, 30.0];
-/// Road seeds per class (each a different realisation of the same class).
-pub const SEEDS: u64 = 8;
 /// Length of each fatigue road, m (at most the study's road length).
 pub const LENGTH: f64 = 100.0;
 /// The S–N slopes: 5 (welded steel) and 8 (forged parts).
@@ -37,7 +35,7 @@ pub const FIGURE_SPEED: f64 = 20.0;
 pub struct FatigueRun {
     /// The road's class.
     pub class: IsoClass,
-    /// Index of the realisation, `0 .. SEEDS`.
+    /// Index of the realisation, `0 .. realisations`.
     pub seed_index: u64,
     /// Speed, m/s.
     pub speed: f64,
@@ -64,6 +62,9 @@ pub struct Fatigue {
     pub length: f64,
     /// The seeds of each class's realisations.
     pub seeds: Vec<(IsoClass, Vec<u64>)>,
+    /// Road realisations per class ([`StudyConfig::realisations`]), each a
+    /// different road of the same class.
+    pub realisations: usize,
 }
 
 /// The seed of realisation `s` of the class at index `i`.
@@ -103,7 +104,7 @@ pub fn compute(cfg: &StudyConfig, f_static: f64) -> Result<Fatigue, Error> {
         .classes
         .iter()
         .enumerate()
-        .flat_map(|(i, &c)| (0..SEEDS).map(move |s| (i, c, s)))
+        .flat_map(|(i, &c)| (0..cfg.realisations as u64).map(move |s| (i, c, s)))
         .collect();
     let effective = par::map(&roads, |&(i, class, s)| {
         let z = iso8608::generate(&Iso8608Params::class(
@@ -167,12 +168,16 @@ pub fn compute(cfg: &StudyConfig, f_static: f64) -> Result<Fatigue, Error> {
         .classes
         .iter()
         .enumerate()
-        .map(|(i, &c)| (c, (0..SEEDS).map(|s| seed(cfg, i, s)).collect()))
+        .map(|(i, &c)| {
+            let n = cfg.realisations as u64;
+            (c, (0..n).map(|s| seed(cfg, i, s)).collect())
+        })
         .collect();
     Ok(Fatigue {
         runs,
         length: length - cfg.lead_in,
         seeds,
+        realisations: cfg.realisations,
     })
 }
 
