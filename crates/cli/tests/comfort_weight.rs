@@ -33,6 +33,21 @@ fn stepped(x: &[f64], w: Weighting) -> Vec<f64> {
     x.iter().map(|&v| f.step(v)).collect()
 }
 
+/// `envsim weight - --column a --fs 500 --weighting <w>`: the weighting
+/// of a signal on standard input.
+fn from_stdin(w: &str) -> [&str; 8] {
+    [
+        "weight",
+        "-",
+        "--column",
+        "a",
+        "--fs",
+        "500",
+        "--weighting",
+        w,
+    ]
+}
+
 /// Bit patterns, for exact comparisons that show the first difference.
 fn bits(v: impl IntoIterator<Item = f64>) -> Vec<u64> {
     v.into_iter().map(f64::to_bits).collect()
@@ -64,17 +79,7 @@ fn blocks_give_the_per_sample_signal_bit_for_bit() {
             let (a, _) = spawn(&["weight", p, "--column", "a", "--weighting", &name], None);
             assert!(a.status.success(), "{}", common::stderr(&a));
             check_rows(&a.stdout, &want);
-            let args = [
-                "weight",
-                "-",
-                "--column",
-                "a",
-                "--fs",
-                "500",
-                "--weighting",
-                &name,
-            ];
-            let (b, _) = spawn(&args, Some(csv.as_bytes()));
+            let (b, _) = spawn(&from_stdin(&name), Some(csv.as_bytes()));
             assert!(b.status.success(), "{}", common::stderr(&b));
             assert_eq!(a.stdout, b.stdout, "{w} n = {n}: file and stdin");
         }
@@ -92,11 +97,7 @@ fn a_bad_row_stops_the_output_after_the_rows_before_it() {
         let mut lines: Vec<String> = csv.lines().map(str::to_string).collect();
         lines[bad + 1] = format!("{:?},nan", bad as f64 / FS);
         let text = lines.join("\n") + "\n";
-        let args = ["weight", "-", "--column", "a", "--fs", "500"];
-        let (out, _) = spawn(
-            &[&args[..], &["--weighting", "wk"]].concat(),
-            Some(text.as_bytes()),
-        );
+        let (out, _) = spawn(&from_stdin("wk"), Some(text.as_bytes()));
         assert_eq!(out.status.code(), Some(1), "{}", common::stderr(&out));
         let err = common::stderr(&out);
         let says = format!("<stdin>:{}: a is not finite (NaN)", bad + 2);
@@ -112,17 +113,7 @@ fn a_bad_row_stops_the_output_after_the_rows_before_it() {
     let first = want.iter().position(|v| !v.is_finite()).unwrap();
     let mut text = String::from("a\n");
     big.iter().for_each(|v| text.push_str(&format!("{v:?}\n")));
-    let args = [
-        "weight",
-        "-",
-        "--column",
-        "a",
-        "--fs",
-        "500",
-        "--weighting",
-        "wk",
-    ];
-    let (out, _) = spawn(&args, Some(text.as_bytes()));
+    let (out, _) = spawn(&from_stdin("wk"), Some(text.as_bytes()));
     assert_eq!(out.status.code(), Some(1), "{}", common::stderr(&out));
     let err = common::stderr(&out);
     assert!(err.contains(&format!("row {}", first + 1)), "{err}");
@@ -134,24 +125,8 @@ fn a_bad_row_stops_the_output_after_the_rows_before_it() {
 /// more input, alive, so its `/proc` status can be read).
 fn peak_after(blocks: usize) -> u64 {
     use std::io::{BufRead, BufReader, Write};
-    use std::process::Stdio;
     let rows = blocks * 4096;
-    let mut child = common::bin()
-        .args([
-            "weight",
-            "-",
-            "--column",
-            "a",
-            "--fs",
-            "500",
-            "--weighting",
-            "wk",
-        ])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut child = common::piped(&from_stdin("wk"));
     let mut stdin = child.stdin.take().unwrap();
     let feeder = std::thread::spawn(move || {
         let mut text = String::from("a\n");

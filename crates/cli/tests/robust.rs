@@ -270,13 +270,7 @@ fn slow_producer_sees_output_before_its_end() {
 /// Feeds `envsim args` a row every 0.3 s and checks that the header and
 /// rows arrive before the input ends.
 fn slow_producer(args: &[&str], input_header: &str, output_header: &str) {
-    let mut child = bin()
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut child = common::piped(args);
     let mut stdin = child.stdin.take().unwrap();
     let stdout = child.stdout.take().unwrap();
     let (tx, rx) = std::sync::mpsc::channel();

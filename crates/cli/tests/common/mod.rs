@@ -60,6 +60,18 @@ pub fn tmp(name: &str, text: &str) -> PathBuf {
     p
 }
 
+/// Starts `envsim args` with its standard input and output on pipes (to
+/// feed and read while it runs) and its standard error discarded.
+pub fn piped(args: &[&str]) -> std::process::Child {
+    bin()
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap()
+}
+
 /// Runs `envsim args` with `stdin` (or an empty standard input) and returns
 /// its output, and whether all of `stdin` could be written.
 pub fn spawn(args: &[&str], stdin: Option<&[u8]>) -> (Output, std::io::Result<()>) {
