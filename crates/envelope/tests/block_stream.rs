@@ -2,24 +2,17 @@
 //! bit for bit whatever the block and the chunk sizes, lags the input by at
 //! most its latency, and keeps the stream's errors (proptest).
 
-use envsim_envelope::{CamParams, Envelope, Error, Model};
+use envsim_envelope::{Envelope, Error, Model};
 use proptest::prelude::*;
+
+mod common;
+use common::model;
 
 fn road() -> impl Strategy<Value = Vec<f64>> {
     prop_oneof![
         prop::collection::vec(-0.05f64..0.05, 2..700),
         // Steps and flats, where ties between candidates are the rule.
         prop::collection::vec(prop::sample::select(vec![0.0, 0.01, 0.02, -0.01]), 2..700),
-    ]
-}
-
-fn model() -> impl Strategy<Value = Model> {
-    prop_oneof![
-        Just(Model::Scp),
-        (0.001f64..0.4).prop_map(|radius| Model::Rwf { radius }),
-        (500.0f64..8000.0).prop_map(|fz| Model::Dec(CamParams::tno(fz))),
-        (0.01f64..0.3, 0.01f64..0.3, 1.0f64..4.0, 0.0f64..0.2)
-            .prop_map(|(a_e, b_e, c_e, l_s)| Model::Dec(CamParams { a_e, b_e, c_e, l_s })),
     ]
 }
 

@@ -10,6 +10,9 @@ use envsim_envelope::{CamParams, Envelope, Filtered, Model};
 use envsim_road::{Iso8608Params, IsoClass, Obstacle, ObstacleParams, iso8608, obstacle};
 use proptest::prelude::*;
 
+mod common;
+use common::model;
+
 fn bits(w: &[f64], beta: &[f64]) -> Vec<(u64, u64)> {
     w.iter()
         .zip(beta)
@@ -128,16 +131,6 @@ fn road() -> impl Strategy<Value = Vec<f64>> {
         // A large offset with tiny relief: rounding decides.
         (prop::collection::vec(-1e-6f64..1e-6, 2..400), 1e2f64..1e4)
             .prop_map(|(v, c)| v.into_iter().map(|e| c + e).collect()),
-    ]
-}
-
-fn model() -> impl Strategy<Value = Model> {
-    prop_oneof![
-        Just(Model::Scp),
-        (0.001f64..0.4).prop_map(|radius| Model::Rwf { radius }),
-        (500.0f64..8000.0).prop_map(|fz| Model::Dec(CamParams::tno(fz))),
-        (0.01f64..0.3, 0.01f64..0.3, 1.0f64..4.0, 0.0f64..0.2)
-            .prop_map(|(a_e, b_e, c_e, l_s)| { Model::Dec(CamParams { a_e, b_e, c_e, l_s }) }),
     ]
 }
 
