@@ -29,15 +29,13 @@ pub fn real(f: &mut Instance, name: &str) -> f64 {
 /// own, and its spacing.
 pub fn road_z() -> (f64, Vec<f64>) {
     let text = std::fs::read_to_string(ROAD).unwrap();
-    let rows: Vec<(f64, f64)> = text
+    let (x, z): (Vec<f64>, Vec<f64>) = text
         .lines()
         .filter(|l| !l.starts_with('#') && !l.starts_with('x'))
-        .map(|l| {
-            let (a, b) = l.split_once(',').unwrap();
-            (a.parse().unwrap(), b.parse().unwrap())
-        })
-        .collect();
-    (rows[1].0 - rows[0].0, rows.iter().map(|r| r.1).collect())
+        .map(|l| l.split_once(',').unwrap())
+        .map(|(x, z)| (x.parse::<f64>().unwrap(), z.parse::<f64>().unwrap()))
+        .unzip();
+    (x[1] - x[0], z)
 }
 
 /// An instance on `road` with the parameters `set` (in that order),
