@@ -2,9 +2,9 @@
 //! road seed it reports: road → envelope → tyre → axle force → rainflow →
 //! the damage and the DEL written out by hand.
 
-use envsim::envelope::ModelKind;
+use envsim::envelope::{Filtered, ModelKind};
 use envsim::fatigue::{Options, rainflow};
-use envsim::ringmodel::{Model, RoadSample, SimOptions, Simulator};
+use envsim::ringmodel::{Model, RoadSample, SimOptions, Simulator, TyreParams};
 use envsim::road::{Iso8608Params, IsoClass, iso8608};
 use envsim::study::StudyConfig;
 use envsim::study::fatigue::{self, N_REF, SLOPES, SPEEDS};
@@ -37,16 +37,8 @@ fn a_fatigue_run_recomputed_by_hand() {
         .resolve(cfg.dx)
         .unwrap();
     let eff = env.apply(&z).unwrap();
-    let opts = SimOptions::new(cfg.dx, speed).with_integrator(envsim::ringmodel::Integrator::Rk4);
-    let mut sim = Simulator::new(Model::new(&cfg.vehicle).unwrap(), &opts).unwrap();
     let first = (cfg.lead_in / cfg.dx).round() as usize;
-    let axle: Vec<f64> = eff
-        .w
-        .iter()
-        .zip(&eff.beta)
-        .map(|(&w, &beta)| sim.push(RoadSample { w, beta }).unwrap().f_axle)
-        .skip(first)
-        .collect();
+    let axle = axle_force(&cfg.vehicle, &eff, cfg.dx, speed, first);
     for (j, &k) in SLOPES.iter().enumerate() {
         let (d, del) = by_hand(&axle, k);
         assert!(
@@ -68,6 +60,20 @@ fn a_fatigue_run_recomputed_by_hand() {
             .all(|r| r.seed_index == 0 && r.speed == 20.0)
     );
     assert_eq!(f.runs.iter().filter(|r| r.spectrum.is_some()).count(), 3);
+}
+
+/// The axle force `f_axle` of `vehicle` on the effective road `eff`
+/// (spacing `dx`) at `speed`, stepped here by RK4 one sample at a time,
+/// without its first `first` samples (the lead-in).
+fn axle_force(vehicle: &TyreParams, eff: &Filtered, dx: f64, speed: f64, first: usize) -> Vec<f64> {
+    let opts = SimOptions::new(dx, speed).with_integrator(envsim::ringmodel::Integrator::Rk4);
+    let mut sim = Simulator::new(Model::new(vehicle).unwrap(), &opts).unwrap();
+    eff.w
+        .iter()
+        .zip(&eff.beta)
+        .map(|(&w, &beta)| sim.push(RoadSample { w, beta }).unwrap().f_axle)
+        .skip(first)
+        .collect()
 }
 
 /// `Σ n S_aᵏ` and the DEL of `x`, from the cycle list, written out by hand.
@@ -119,15 +125,7 @@ fn the_belgian_block_and_cleat_rows_are_the_counted_forces() {
         .unwrap();
     let first = (LEAD_IN / b.du).round() as usize;
     for &speed in &belgian::SPEEDS {
-        let opts = SimOptions::new(b.du, speed).with_integrator(envsim::ringmodel::Integrator::Rk4);
-        let mut sim = Simulator::new(Model::new(&cfg.vehicle).unwrap(), &opts).unwrap();
-        let axle: Vec<f64> = eff
-            .w
-            .iter()
-            .zip(&eff.beta)
-            .map(|(&w, &beta)| sim.push(RoadSample { w, beta }).unwrap().f_axle)
-            .skip(first)
-            .collect();
+        let axle = axle_force(&cfg.vehicle, &eff, b.du, speed, first);
         let run = runs
             .iter()
             .find(|r| r.road == "belgian_block" && r.model == "dec" && r.speed == speed)
