@@ -238,6 +238,23 @@ pub(crate) fn portable<const P: usize, S>(
     acc
 }
 
+/// One step of a vector of sections, the operations of [`section`] in its
+/// order (no fused multiply-add) with a kernel's own `add`, `sub`, `mul`
+/// intrinsics: the new outputs; the states `s0`, `s1` updated. A macro, so
+/// that each `#[target_feature]` kernel has the operations inline as it
+/// wrote them.
+#[cfg(target_arch = "x86_64")]
+macro_rules! vector_step {
+    ($add:ident, $sub:ident, $mul:ident; $b0:expr, $b1:expr, $b2:expr, $a1:expr, $a2:expr;
+     $u:expr, $s0:expr, $s1:expr) => {{
+        let u = $u;
+        let yn = $add($mul($b0, u), $s0);
+        $s0 = $add($sub($mul($b1, u), $mul($a1, yn)), $s1);
+        $s1 = $sub($mul($b2, u), $mul($a2, yn));
+        yn
+    }};
+}
+
 #[cfg(target_arch = "x86_64")]
 mod avx {
     use super::{DEPTH, GROUPS, Lanes, WIDTH};
@@ -313,14 +330,11 @@ mod avx {
                     let cur = yv[p][g];
                     let u = shift_in(prev, cur);
                     prev = cur;
-                    let yn = _mm256_add_pd(_mm256_mul_pd(b0[p][g], u), s0[p][g]);
-                    s0[p][g] = _mm256_add_pd(
-                        _mm256_sub_pd(_mm256_mul_pd(b1[p][g], u), _mm256_mul_pd(a1[p][g], yn)),
-                        s1[p][g],
+                    yv[p][g] = vector_step!(
+                        _mm256_add_pd, _mm256_sub_pd, _mm256_mul_pd;
+                        b0[p][g], b1[p][g], b2[p][g], a1[p][g], a2[p][g];
+                        u, s0[p][g], s1[p][g]
                     );
-                    s1[p][g] =
-                        _mm256_sub_pd(_mm256_mul_pd(b2[p][g], u), _mm256_mul_pd(a2[p][g], yn));
-                    yv[p][g] = yn;
                 }
                 out[p] = split(yv[p][GROUPS - 1])[WIDTH - 1];
             }
@@ -391,12 +405,11 @@ mod avx512 {
                 // [v, y0, .., y6]: lane 0 from the sample, lane l from lane l-1.
                 let u =
                     _mm512_castsi512_pd(_mm512_alignr_epi64::<7>(_mm512_castpd_si512(yv[p]), xv));
-                let yn = _mm512_add_pd(_mm512_mul_pd(b0[p], u), s0[p]);
-                s0[p] = _mm512_add_pd(
-                    _mm512_sub_pd(_mm512_mul_pd(b1[p], u), _mm512_mul_pd(a1[p], yn)),
-                    s1[p],
+                let yn = vector_step!(
+                    _mm512_add_pd, _mm512_sub_pd, _mm512_mul_pd;
+                    b0[p], b1[p], b2[p], a1[p], a2[p];
+                    u, s0[p], s1[p]
                 );
-                s1[p] = _mm512_sub_pd(_mm512_mul_pd(b2[p], u), _mm512_mul_pd(a2[p], yn));
                 yv[p] = yn;
                 out[p] = _mm512_cvtsd_f64(_mm512_permutexvar_pd(last, yn));
             }
