@@ -19,12 +19,14 @@ from fmpy.validation import validate_fmu  # noqa: E402
 from fmpy.fmi1 import FMICallException  # noqa: E402
 
 from test_fmu import DATA, DX, ROAD, V, Host, envsim, simulate_csv
+from tno_tyre import tno_tyre_toml
 
 # The TNO in-plane parameters (InPlaneParams::tno_205_60_r15) with a rim too
 # heavy to change its spin (1e30 kg m^2: its spin change per step is below
 # the last bit), so the free-rolling fixed-axle run has the rim the FMU is
 # driven with: constant at the free-rolling spin.
-HEAVY_RIM = """belt_iyy = 0.4889
+HEAVY_RIM = (
+    """belt_iyy = 0.4889
 rim_iyy = 1000000000000000000000000000000.0
 freq_long = 76.63
 damp_long = 0.04881
@@ -38,24 +40,9 @@ rolling_radius = 0.3071402394767825
 relaxation_length = 0.06587642442782586
 slip_model = "linear"
 
-[tyre]
-name = "tno-205-60-r15"
-gravity = 9.81
-
-[tyre.top]
-kind = "fixed"
-static_load = 4000.0
-
-[[tyre.mass]]
-name = "belt"
-mass = 7.698
-k = 1784577.0130664457
-c = 361.822361656403
-
-[tyre.contact]
-k = 237559.96366230378
-c = 50.0
-
+"""
+    + tno_tyre_toml("tno-205-60-r15")
+    + """
 [mf_fx]
 pcx1 = 1.579
 pdx1 = 1.0422
@@ -81,6 +68,7 @@ breff = 8.39
 dreff = 0.2587
 freff = 0.07355
 """
+)
 
 
 def pack(tmp: Path, name: str, *flags: str) -> str:

@@ -22,11 +22,13 @@ from scipy.integrate import solve_ivp
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "benches"))
 import vehicle_numpy as vn  # noqa: E402
+from tno_tyre import tno_tyre_toml  # noqa: E402
 
 SPEED = 20.0
 
 # the sedan with a seat and an MF-law tyre (Q_FZ2, k_cr, bottoming)
-MF_TOML = """
+MF_TOML = (
+    """
 [body]
 mass = 1300.0
 i_pitch = 1800.0
@@ -55,25 +57,9 @@ mass = 80.0
 stiffness = 60000.0
 damping = 900.0
 
-[tyre]
-name = "tno-mf"
-gravity = 9.81
-
-[tyre.top]
-kind = "fixed"
-static_load = 4000.0
-
-[[tyre.mass]]
-name = "belt"
-mass = 7.698
-k = 1784577.0130664457
-c = 361.822361656403
-
-[tyre.contact]
-k = 237559.96366230378
-k_cr = 150000.0
-c = 50.0
-
+"""
+    + tno_tyre_toml("tno-mf", k_cr=150000.0)
+    + """
 [tyre.vertical]
 q_fz2 = 15.0
 unloaded_radius = 0.3135
@@ -81,6 +67,7 @@ rim_radius = 0.19
 bottom_offst = 0.0935
 bottom_stiff = 2000000.0
 """
+)
 
 
 @pytest.fixture(scope="module")
