@@ -2,12 +2,12 @@
 //! road seed it reports: road → envelope → tyre → axle force → rainflow →
 //! the damage and the DEL written out by hand.
 
-use envsim::envelope::ModelKind;
+use envsim::envelope::{Filtered, ModelKind};
 use envsim::fatigue::{Options, rainflow};
-use envsim::ringmodel::{Model, RoadSample, SimOptions, Simulator};
+use envsim::ringmodel::{Model, RoadSample, SimOptions, Simulator, TyreParams};
 use envsim::road::{Iso8608Params, IsoClass, iso8608};
 use envsim::study::StudyConfig;
-use envsim::study::fatigue::{self, N_REF, SEEDS, SLOPES, SPEEDS};
+use envsim::study::fatigue::{self, N_REF, SLOPES, SPEEDS};
 use envsim::study::table::Cell;
 
 #[test]
@@ -21,8 +21,8 @@ fn a_fatigue_run_recomputed_by_hand() {
     };
     let f_static = cfg.vehicle.static_load();
     let f = fatigue::compute(&cfg, f_static).unwrap();
-    assert_eq!(f.runs.len(), (SEEDS as usize) * SPEEDS.len() * 3);
-    assert_eq!(f.seeds[0].1.len(), SEEDS as usize);
+    assert_eq!(f.runs.len(), cfg.realisations * SPEEDS.len() * 3);
+    assert_eq!(f.seeds[0].1.len(), cfg.realisations);
     let (s, speed) = (2u64, 20.0);
     let run = f
         .runs
@@ -37,28 +37,10 @@ fn a_fatigue_run_recomputed_by_hand() {
         .resolve(cfg.dx)
         .unwrap();
     let eff = env.apply(&z).unwrap();
-    let opts = SimOptions::new(cfg.dx, speed).with_integrator(envsim::ringmodel::Integrator::Rk4);
-    let mut sim = Simulator::new(Model::new(&cfg.vehicle).unwrap(), &opts).unwrap();
     let first = (cfg.lead_in / cfg.dx).round() as usize;
-    let axle: Vec<f64> = eff
-        .w
-        .iter()
-        .zip(&eff.beta)
-        .map(|(&w, &beta)| sim.push(RoadSample { w, beta }).unwrap().f_axle)
-        .skip(first)
-        .collect();
-    let cycles = rainflow(&axle, &Options::default()).unwrap();
+    let axle = axle_force(&cfg.vehicle, &eff, cfg.dx, speed, first);
     for (j, &k) in SLOPES.iter().enumerate() {
-        let d: f64 = cycles
-            .iter()
-            .map(|c| c.count * (c.range() / 2.0).powi(k as i32))
-            .sum();
-        let del = (cycles
-            .iter()
-            .map(|c| c.count * c.range().powi(k as i32))
-            .sum::<f64>()
-            / N_REF)
-            .powf(1.0 / k);
+        let (d, del) = by_hand(&axle, k);
         assert!(
             (run.damage[j] - d).abs() <= 1e-12 * d,
             "k {k}: {} vs {d}",
@@ -78,6 +60,20 @@ fn a_fatigue_run_recomputed_by_hand() {
             .all(|r| r.seed_index == 0 && r.speed == 20.0)
     );
     assert_eq!(f.runs.iter().filter(|r| r.spectrum.is_some()).count(), 3);
+}
+
+/// The axle force `f_axle` of `vehicle` on the effective road `eff`
+/// (spacing `dx`) at `speed`, stepped here by RK4 one sample at a time,
+/// without its first `first` samples (the lead-in).
+fn axle_force(vehicle: &TyreParams, eff: &Filtered, dx: f64, speed: f64, first: usize) -> Vec<f64> {
+    let opts = SimOptions::new(dx, speed).with_integrator(envsim::ringmodel::Integrator::Rk4);
+    let mut sim = Simulator::new(Model::new(vehicle).unwrap(), &opts).unwrap();
+    eff.w
+        .iter()
+        .zip(&eff.beta)
+        .map(|(&w, &beta)| sim.push(RoadSample { w, beta }).unwrap().f_axle)
+        .skip(first)
+        .collect()
 }
 
 /// `Σ n S_aᵏ` and the DEL of `x`, from the cycle list, written out by hand.
@@ -129,15 +125,7 @@ fn the_belgian_block_and_cleat_rows_are_the_counted_forces() {
         .unwrap();
     let first = (LEAD_IN / b.du).round() as usize;
     for &speed in &belgian::SPEEDS {
-        let opts = SimOptions::new(b.du, speed).with_integrator(envsim::ringmodel::Integrator::Rk4);
-        let mut sim = Simulator::new(Model::new(&cfg.vehicle).unwrap(), &opts).unwrap();
-        let axle: Vec<f64> = eff
-            .w
-            .iter()
-            .zip(&eff.beta)
-            .map(|(&w, &beta)| sim.push(RoadSample { w, beta }).unwrap().f_axle)
-            .skip(first)
-            .collect();
+        let axle = axle_force(&cfg.vehicle, &eff, b.du, speed, first);
         let run = runs
             .iter()
             .find(|r| r.road == "belgian_block" && r.model == "dec" && r.speed == speed)
