@@ -56,10 +56,10 @@ mod simulator;
 mod step;
 
 pub use inplane::{
-    AxleCompliance, ContactForces, EPSILON_X, EffectiveRadius, InPlaneModel, InPlaneModes,
-    InPlaneOptions, InPlaneParams, InPlaneState, InPlaneStepper, MAX_STATES, MfFx, N_STATES,
-    SlipModel, half_contact_length, idx, in_plane_column_names, modes_of, simulate_in_plane,
-    tno_inplane,
+    AxleCompliance, ContactForces, EPSILON_X, EffectiveRadius, InPlaneCornerForces, InPlaneModel,
+    InPlaneModes, InPlaneOptions, InPlaneParams, InPlaneState, InPlaneStepper, LongState,
+    MAX_STATES, MfFx, N_LONG, N_STATES, SlipModel, half_contact_length, idx, in_plane_column_names,
+    long, modes_of, simulate_in_plane, tno_inplane,
 };
 pub use law::{BottomingForm, DEFAULT_LONGVL, VerticalLaw};
 pub use model::{

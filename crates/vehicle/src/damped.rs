@@ -28,8 +28,12 @@ pub struct DampedMode {
 impl Vehicle {
     /// The state matrix `A` of `ẋ = A x`, `x = [q; q̇]` over
     /// [`Vehicle::active_dofs`], from [`Vehicle::linear_system`]:
-    /// `A = [0 I; −M⁻¹K −M⁻¹C]`.
+    /// `A = [0 I; −M⁻¹K −M⁻¹C]`; with the in-plane ring
+    /// [`Vehicle::long_state_matrix`] (the longitudinal states after).
     pub fn state_matrix(&self) -> DMatrix<f64> {
+        if self.has_in_plane() {
+            return self.long_state_matrix();
+        }
         let (m, c, k) = self.linear_system();
         let n = m.nrows();
         let mut a = DMatrix::zeros(2 * n, 2 * n);
@@ -53,7 +57,14 @@ impl Vehicle {
     ///
     /// Bounded like [`Vehicle::rk4_step_limit`]: a non-finite matrix or a
     /// decomposition that does not converge is [`Error::Eigen`].
+    ///
+    /// With the in-plane ring the belt's in-plane modes are listed too
+    /// (`belt fore-aft fl`, `belt wind-up fl`, `rim spin fl`, `slip fl`; see
+    /// [`Vehicle::with_in_plane`]).
     pub fn damped_modes(&self) -> Result<Vec<DampedMode>, Error> {
+        if self.has_in_plane() {
+            return self.long_damped_modes();
+        }
         let a = self.state_matrix();
         let n2 = a.nrows();
         let n = n2 / 2;

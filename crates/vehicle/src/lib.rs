@@ -30,11 +30,14 @@ mod implicit;
 mod model;
 mod modes;
 mod params;
+mod ring;
 mod step;
 
 pub use damped::DampedMode;
 pub use implicit::Trapezoidal;
-pub use model::{Corner, Layout, MAX_CORNERS, N_DOF, SEAT, Vehicle, VehicleState, corner_dof};
+pub use model::{
+    Corner, Layout, MAX_CORNERS, N_DOF, N_LONG_ALL, SEAT, Vehicle, VehicleState, corner_dof,
+};
 pub use modes::VehicleMode;
 pub use params::{
     AxleParams, BodyParams, PRESETS, PointParams, SeatParams, TyreSpec, VehicleParams,

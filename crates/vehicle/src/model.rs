@@ -3,7 +3,8 @@
 //! hanging below its body point ([`Model::corner_accel`]).
 
 use envsim_ringmodel::{
-    CornerForces, CornerRoad, CornerTop, MAX_MASSES, MassParams, Model, STANDARD_GRAVITY,
+    CornerForces, CornerRoad, CornerTop, InPlaneCornerForces, InPlaneModel, LongState, MAX_MASSES,
+    MassParams, Model, N_LONG, STANDARD_GRAVITY,
 };
 
 use crate::Error;
@@ -15,6 +16,9 @@ pub const MAX_CORNERS: usize = 4;
 pub const N_DOF: usize = 4 + MAX_CORNERS * MAX_MASSES;
 /// Index of the seat coordinate.
 pub const SEAT: usize = 3;
+/// Size of the longitudinal state array of the in-plane corners:
+/// [`N_LONG`] per corner ([`VehicleState::l`]).
+pub const N_LONG_ALL: usize = MAX_CORNERS * N_LONG;
 
 /// Index of mass `j` of corner `i` in the coordinate arrays.
 #[inline(always)]
@@ -43,7 +47,9 @@ pub enum Layout {
 /// The state: displacements `q` and velocities `u` of every coordinate from
 /// the static equilibrium on a flat road (m, rad; up, nose up, left up).
 /// Layout: `q[0]` heave, `q[1]` pitch, `q[2]` roll, `q[SEAT]` the seat,
-/// then [`corner_dof`]`(i, j)`; unused entries stay 0.
+/// then [`corner_dof`]`(i, j)`; unused entries stay 0. With the in-plane
+/// ring ([`Vehicle::with_in_plane`]) `l[N_LONG i ..]` holds corner `i`'s
+/// longitudinal states ([`envsim_ringmodel::long`]); 0 otherwise.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VehicleState {
     /// Time, s.
@@ -52,17 +58,29 @@ pub struct VehicleState {
     pub q: [f64; N_DOF],
     /// Velocities.
     pub u: [f64; N_DOF],
+    /// The in-plane corners' longitudinal states (first order).
+    pub l: [f64; N_LONG_ALL],
 }
 
 impl VehicleState {
-    /// At rest in the static equilibrium.
+    /// At rest in the static equilibrium (the longitudinal states 0: for a
+    /// car with the in-plane ring start from [`Vehicle::rest_state`]).
     pub fn rest() -> Self {
         VehicleState {
             t: 0.0,
             q: [0.0; N_DOF],
             u: [0.0; N_DOF],
+            l: [0.0; N_LONG_ALL],
         }
     }
+}
+
+/// The longitudinal states of corner `i` in `l`.
+#[inline(always)]
+pub(crate) fn long_chunk(l: &[f64; N_LONG_ALL], i: usize) -> &LongState {
+    (&l[N_LONG * i..N_LONG * (i + 1)])
+        .try_into()
+        .expect("a corner's longitudinal states lie inside N_LONG_ALL")
 }
 
 /// One corner: its body point and its chain.
@@ -78,6 +96,9 @@ pub struct Corner {
     pub axle: usize,
     /// The chain: the unsprung mass on the suspension, then the tyre.
     pub model: Model,
+    /// The in-plane ring on this chain ([`Vehicle::with_in_plane`]; its
+    /// chain is [`Corner::model`]), or `None`: the vertical tyre.
+    pub ring: Option<InPlaneModel>,
 }
 
 /// The validated vehicle.
@@ -101,7 +122,7 @@ pub struct Corner {
 pub struct Vehicle {
     params: VehicleParams,
     layout: Layout,
-    corners: Vec<Corner>,
+    pub(crate) corners: Vec<Corner>,
     /// Inverse body mass and inertias (0 for a coordinate not modelled).
     inv_body: [f64; 3],
     body_mass: [f64; 3],
@@ -242,6 +263,7 @@ impl Vehicle {
                 y,
                 axle,
                 model,
+                ring: None,
             });
         }
         Ok(Vehicle {
@@ -358,6 +380,44 @@ impl Vehicle {
         a: &mut [f64; N_DOF],
         forces: &mut [CornerForces; MAX_CORNERS],
     ) {
+        let l = [0.0; N_LONG_ALL];
+        let mut dl = [0.0; N_LONG_ALL];
+        let mut ring = [InPlaneCornerForces::default(); MAX_CORNERS];
+        self.accel_impl::<false>(q, u, &l, roads, a, &mut dl, forces, &mut ring);
+    }
+
+    /// [`Vehicle::accel`] with the in-plane corners' longitudinal states `l`
+    /// and their derivatives `dl` (entries of a vertical corner untouched);
+    /// `ring[i]` the forces of in-plane corner `i` (`forces[i]` carries its
+    /// `F_Z` and top-link force).
+    #[allow(clippy::too_many_arguments)]
+    pub fn accel_long(
+        &self,
+        q: &[f64; N_DOF],
+        u: &[f64; N_DOF],
+        l: &[f64; N_LONG_ALL],
+        roads: &[CornerRoad],
+        a: &mut [f64; N_DOF],
+        dl: &mut [f64; N_LONG_ALL],
+        forces: &mut [CornerForces; MAX_CORNERS],
+        ring: &mut [InPlaneCornerForces; MAX_CORNERS],
+    ) {
+        self.accel_impl::<true>(q, u, l, roads, a, dl, forces, ring);
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub(crate) fn accel_impl<const IP: bool>(
+        &self,
+        q: &[f64; N_DOF],
+        u: &[f64; N_DOF],
+        l: &[f64; N_LONG_ALL],
+        roads: &[CornerRoad],
+        a: &mut [f64; N_DOF],
+        dl: &mut [f64; N_LONG_ALL],
+        forces: &mut [CornerForces; MAX_CORNERS],
+        ring: &mut [InPlaneCornerForces; MAX_CORNERS],
+    ) {
         let nc = self.corners.len();
         // anti-roll forces per corner (full car): +k d on the left, −k d on the right
         let mut extra = [0.0; MAX_CORNERS];
@@ -395,7 +455,20 @@ impl Vehicle {
             let ac: &mut [f64; MAX_MASSES] = (&mut a[o..o + MAX_MASSES])
                 .try_into()
                 .expect("a corner's coordinates lie inside N_DOF");
-            let f = c.model.corner_accel(top, z, v, roads[i], ac);
+            let f = match (IP, &c.ring) {
+                (true, Some(r)) => {
+                    let dli: &mut LongState = (&mut dl[N_LONG * i..N_LONG * (i + 1)])
+                        .try_into()
+                        .expect("a corner's longitudinal states lie inside N_LONG_ALL");
+                    let rf = r.corner_accel(top, z, v, long_chunk(l, i), roads[i], ac, dli);
+                    ring[i] = rf;
+                    CornerForces {
+                        fz: rf.fz,
+                        top: rf.top,
+                    }
+                }
+                _ => c.model.corner_accel(top, z, v, roads[i], ac),
+            };
             let df = f.top - c.model.static_top_force();
             sum[c.axle] += df;
             ysum[c.axle] += c.y * df;

@@ -1,11 +1,24 @@
 //! RK4 on the whole vehicle (body, seat and every corner's chain in one
 //! step), its stability guard, and the streaming simulation.
 
-use envsim_ringmodel::{CornerForces, CornerRoad, RoadSample, rk4_amplification};
+use envsim_ringmodel::{
+    CornerForces, CornerRoad, InPlaneCornerForces, RoadSample, long, rk4_amplification,
+};
 
 use crate::Error;
 use crate::implicit::Trapezoidal;
-use crate::model::{MAX_CORNERS, N_DOF, Vehicle, VehicleState, chunk, corner_dof};
+use crate::model::{
+    MAX_CORNERS, N_DOF, N_LONG_ALL, Vehicle, VehicleState, chunk, corner_dof, long_chunk,
+};
+use crate::ring::TrapezoidalLong;
+
+/// The forces at the end of a step: every corner's, the in-plane corners'
+/// own, the accelerations.
+pub(crate) type StepOut = (
+    [CornerForces; MAX_CORNERS],
+    [InPlaneCornerForces; MAX_CORNERS],
+    [f64; N_DOF],
+);
 
 impl Vehicle {
     /// The largest stable RK4 step, s: the smallest over the eigenvalues `λ`
@@ -45,7 +58,11 @@ impl Vehicle {
         }
         let mut limit = lo;
         for c in self.corners() {
-            let own = c.model.rk4_step_limit().map_err(|source| Error::Tyre {
+            let own = match &c.ring {
+                Some(r) => r.rk4_step_limit(),
+                None => c.model.rk4_step_limit(),
+            }
+            .map_err(|source| Error::Tyre {
                 wheel: c.name.to_string(),
                 source,
             })?;
@@ -65,42 +82,94 @@ impl Vehicle {
         from: &[RoadSample],
         to: &[RoadSample],
     ) -> ([CornerForces; MAX_CORNERS], [f64; N_DOF]) {
+        let (f, _, a) = if self.has_in_plane() {
+            self.rk4_impl::<true>(s, h, from, to)
+        } else {
+            self.rk4_impl::<false>(s, h, from, to)
+        };
+        (f, a)
+    }
+
+    /// [`Vehicle::rk4_step`] also returning the in-plane corners' forces.
+    pub(crate) fn rk4_step_long(
+        &self,
+        s: &mut VehicleState,
+        h: f64,
+        from: &[RoadSample],
+        to: &[RoadSample],
+    ) -> StepOut {
+        if self.has_in_plane() {
+            self.rk4_impl::<true>(s, h, from, to)
+        } else {
+            self.rk4_impl::<false>(s, h, from, to)
+        }
+    }
+
+    /// RK4 on `(q, u)` and, with `IP`, on the longitudinal states `l` stage
+    /// for stage (the in-plane quarter car's RK4 on its first-order state).
+    #[inline(always)]
+    fn rk4_impl<const IP: bool>(
+        &self,
+        s: &mut VehicleState,
+        h: f64,
+        from: &[RoadSample],
+        to: &[RoadSample],
+    ) -> StepOut {
         let [r0, rm, r1] = corner_roads(from, to, h, self.corners().len());
-        let (q0, u0) = (s.q, s.u);
+        let (q0, u0, l0) = (s.q, s.u, s.l);
         let mut f = [CornerForces { fz: 0.0, top: 0.0 }; MAX_CORNERS];
+        let mut rf = [InPlaneCornerForces::default(); MAX_CORNERS];
         let mut a1 = [0.0; N_DOF];
         let mut a2 = [0.0; N_DOF];
         let mut a3 = [0.0; N_DOF];
         let mut a4 = [0.0; N_DOF];
+        let mut d1 = [0.0; N_LONG_ALL];
+        let mut d2 = [0.0; N_LONG_ALL];
+        let mut d3 = [0.0; N_LONG_ALL];
+        let mut d4 = [0.0; N_LONG_ALL];
         let mut qt = q0;
         let mut ut = u0;
-        self.accel(&q0, &u0, &r0, &mut a1, &mut f);
+        let mut lt = l0;
+        let nl = if IP { N_LONG_ALL } else { 0 };
+        self.accel_impl::<IP>(&q0, &u0, &l0, &r0, &mut a1, &mut d1, &mut f, &mut rf);
         for j in 0..N_DOF {
             qt[j] = q0[j] + 0.5 * h * u0[j];
             ut[j] = u0[j] + 0.5 * h * a1[j];
         }
+        for j in 0..nl {
+            lt[j] = l0[j] + 0.5 * h * d1[j];
+        }
         let u2 = ut;
-        self.accel(&qt, &u2, &rm, &mut a2, &mut f);
+        self.accel_impl::<IP>(&qt, &u2, &lt, &rm, &mut a2, &mut d2, &mut f, &mut rf);
         for j in 0..N_DOF {
             qt[j] = q0[j] + 0.5 * h * u2[j];
             ut[j] = u0[j] + 0.5 * h * a2[j];
         }
+        for j in 0..nl {
+            lt[j] = l0[j] + 0.5 * h * d2[j];
+        }
         let u3 = ut;
-        self.accel(&qt, &u3, &rm, &mut a3, &mut f);
+        self.accel_impl::<IP>(&qt, &u3, &lt, &rm, &mut a3, &mut d3, &mut f, &mut rf);
         for j in 0..N_DOF {
             qt[j] = q0[j] + h * u3[j];
             ut[j] = u0[j] + h * a3[j];
         }
+        for j in 0..nl {
+            lt[j] = l0[j] + h * d3[j];
+        }
         let u4 = ut;
-        self.accel(&qt, &u4, &r1, &mut a4, &mut f);
+        self.accel_impl::<IP>(&qt, &u4, &lt, &r1, &mut a4, &mut d4, &mut f, &mut rf);
         for j in 0..N_DOF {
             s.q[j] = q0[j] + h / 6.0 * (u0[j] + 2.0 * u2[j] + 2.0 * u3[j] + u4[j]);
             s.u[j] = u0[j] + h / 6.0 * (a1[j] + 2.0 * a2[j] + 2.0 * a3[j] + a4[j]);
         }
+        for j in 0..nl {
+            s.l[j] = l0[j] + h / 6.0 * (d1[j] + 2.0 * d2[j] + 2.0 * d3[j] + d4[j]);
+        }
         s.t += h;
         let mut a = [0.0; N_DOF];
-        self.accel(&s.q, &s.u, &r1, &mut a, &mut f);
-        (f, a)
+        self.accel_impl::<IP>(&s.q, &s.u, &s.l, &r1, &mut a, &mut d1, &mut f, &mut rf);
+        (f, rf, a)
     }
 }
 
@@ -159,6 +228,13 @@ pub struct VehicleRow {
     pub travel: [f64; MAX_CORNERS],
     /// Tyre deflection per corner (the rim's, from the unloaded radius), m.
     pub deflection: [f64; MAX_CORNERS],
+    /// With the in-plane ring: the horizontal road force `F_X` per corner,
+    /// N (forward positive; 0 with the vertical tyre).
+    pub fx: [f64; MAX_CORNERS],
+    /// With the in-plane ring: the transient slip `κ' = u/σ` per corner.
+    pub slip: [f64; MAX_CORNERS],
+    /// With the in-plane ring: the rim spin `Ω_r` per corner, rad/s.
+    pub omega: [f64; MAX_CORNERS],
 }
 
 impl VehicleRow {
@@ -184,6 +260,7 @@ pub struct VehicleSim {
     state: VehicleState,
     prev: Option<[RoadSample; MAX_CORNERS]>,
     implicit: Option<Trapezoidal>,
+    implicit_long: Option<TrapezoidalLong>,
     base: [f64; MAX_CORNERS],
     index: u64,
 }
@@ -204,11 +281,12 @@ impl VehicleSim {
             return Err(Error::Rk4Unstable { dt, limit });
         }
         Ok(VehicleSim {
+            state: vehicle.rest_state(),
             vehicle,
             dt,
-            state: VehicleState::rest(),
             prev: None,
             implicit: None,
+            implicit_long: None,
             base: [0.0; MAX_CORNERS],
             index: 0,
         })
@@ -217,13 +295,18 @@ impl VehicleSim {
     /// The trapezoidal rule ([`Trapezoidal`], A-stable: no step limit) of
     /// step `dt` instead of RK4.
     pub fn implicit(vehicle: Vehicle, dt: f64) -> Result<Self, Error> {
-        let t = Trapezoidal::new(&vehicle, dt)?;
+        let (implicit, implicit_long) = if vehicle.has_in_plane() {
+            (None, Some(TrapezoidalLong::new(&vehicle, dt)?))
+        } else {
+            (Some(Trapezoidal::new(&vehicle, dt)?), None)
+        };
         Ok(VehicleSim {
+            state: vehicle.rest_state(),
             vehicle,
             dt,
-            state: VehicleState::rest(),
             prev: None,
-            implicit: Some(t),
+            implicit,
+            implicit_long,
             base: [0.0; MAX_CORNERS],
             index: 0,
         })
@@ -271,10 +354,12 @@ impl VehicleSim {
                 beta: samples[i].beta,
             };
         }
-        let (f, a) = match self.prev {
+        let (f, rf, a) = match self.prev {
             None => {
                 let mut a = [0.0; N_DOF];
                 let mut f = [CornerForces { fz: 0.0, top: 0.0 }; MAX_CORNERS];
+                let mut rf = [InPlaneCornerForces::default(); MAX_CORNERS];
+                let mut dl = [0.0; N_LONG_ALL];
                 let mut roads = [CornerRoad::default(); MAX_CORNERS];
                 for i in 0..nc {
                     roads[i] = CornerRoad {
@@ -283,15 +368,24 @@ impl VehicleSim {
                         beta: rel[i].beta,
                     };
                 }
-                self.vehicle
-                    .accel(&self.state.q, &self.state.u, &roads, &mut a, &mut f);
-                (f, a)
+                let s = &self.state;
+                if self.vehicle.has_in_plane() {
+                    self.vehicle
+                        .accel_long(&s.q, &s.u, &s.l, &roads, &mut a, &mut dl, &mut f, &mut rf);
+                } else {
+                    self.vehicle.accel(&s.q, &s.u, &roads, &mut a, &mut f);
+                }
+                (f, rf, a)
             }
-            Some(p) => match &self.implicit {
-                None => self
+            Some(p) => match (&self.implicit, &self.implicit_long) {
+                (Some(t), _) => {
+                    let (f, a) = t.step(&self.vehicle, &mut self.state, &p[..nc], &rel[..nc])?;
+                    (f, [InPlaneCornerForces::default(); MAX_CORNERS], a)
+                }
+                (_, Some(t)) => t.step(&self.vehicle, &mut self.state, &p[..nc], &rel[..nc])?,
+                _ => self
                     .vehicle
-                    .rk4_step(&mut self.state, self.dt, &p[..nc], &rel[..nc]),
-                Some(t) => t.step(&self.vehicle, &mut self.state, &p[..nc], &rel[..nc])?,
+                    .rk4_step_long(&mut self.state, self.dt, &p[..nc], &rel[..nc]),
             },
         };
         self.prev = Some(rel);
@@ -301,16 +395,18 @@ impl VehicleSim {
             .q
             .iter()
             .chain(self.state.u.iter())
+            .chain(self.state.l.iter())
             .any(|v| !v.is_finite())
         {
             return Err(Error::NonFinite { t: self.state.t });
         }
-        Ok(self.row(&f, &a, &rel))
+        Ok(self.row(&f, &rf, &a, &rel))
     }
 
     fn row(
         &self,
         f: &[CornerForces; MAX_CORNERS],
+        rf: &[InPlaneCornerForces; MAX_CORNERS],
         a: &[f64; N_DOF],
         rel: &[RoadSample; MAX_CORNERS],
     ) -> VehicleRow {
@@ -329,6 +425,9 @@ impl VehicleSim {
             fz: [0.0; MAX_CORNERS],
             travel: [0.0; MAX_CORNERS],
             deflection: [0.0; MAX_CORNERS],
+            fx: [0.0; MAX_CORNERS],
+            slip: [0.0; MAX_CORNERS],
+            omega: [0.0; MAX_CORNERS],
         };
         for i in 0..nc {
             row.fz[i] = f[i].fz;
@@ -337,6 +436,11 @@ impl VehicleSim {
             row.deflection[i] = c
                 .model
                 .tyre_deflection(chunk(&s.q, corner_dof(i, 0)), rel[i].w);
+            if c.ring.is_some() {
+                row.fx[i] = rf[i].fx;
+                row.slip[i] = rf[i].slip;
+                row.omega[i] = long_chunk(&s.l, i)[long::OR];
+            }
         }
         row
     }

@@ -41,12 +41,14 @@
 //! choice, see [`InPlaneParams::tno_205_60_r15`]). The body above the hub
 //! moves at the constant speed `V` (its fore-aft motion is not modelled).
 
+mod corner;
 mod linear;
 mod mf;
 mod model;
 mod params;
 mod sim;
 
+pub use corner::{InPlaneCornerForces, LongState, N_LONG, long};
 pub use linear::{InPlaneModes, modes_of};
 pub(crate) use linear::{eigenvalues, matrix_exp, symmetric_eigen};
 pub use mf::{EPSILON_X, EffectiveRadius, MfFx};

@@ -115,7 +115,7 @@ pub struct InPlaneModel {
     /// `(index of x_h, 1/m_h, k_ax, c_ax)`.
     pub(super) hub: Option<(usize, f64, f64, f64)>,
     /// `1/m_b`, `1/I_b`, `1/I_r`, `1/σ`, `V/σ`, `1/FNOMIN`.
-    inv: [f64; 6],
+    pub(super) inv: [f64; 6],
 }
 
 impl InPlaneModel {
@@ -279,8 +279,15 @@ impl InPlaneModel {
         } else {
             0.0
         };
-        let s = self.chain.s0 + w - y[idx::Z];
-        (sidewall0 + y[idx::Z] - above + s.max(0.0)).max(0.0)
+        self.deflection_of(sidewall0, y[idx::Z], above, w)
+    }
+
+    /// The deflection of a belt at `zb` below the mass (or top point) at
+    /// `above` over the road height `w`.
+    #[inline(always)]
+    pub(super) fn deflection_of(&self, sidewall0: f64, zb: f64, above: f64, w: f64) -> f64 {
+        let s = self.chain.s0 + w - zb;
+        (sidewall0 + zb - above + s.max(0.0)).max(0.0)
     }
 
     /// The effective rolling radius `r_e` (m) at state `y` and road height `w`.
@@ -291,6 +298,22 @@ impl InPlaneModel {
     /// [`InPlaneModel::rolling_radius`] on the first states of any length.
     #[inline(always)]
     fn radius_at(&self, y: &[f64], w: f64) -> f64 {
+        let n = self.chain.n;
+        if let Radius::Constant(r) = self.radius {
+            return r;
+        }
+        let above = if n >= 2 {
+            y[idx::ABOVE + 2 * (n - 2)]
+        } else {
+            0.0
+        };
+        self.radius_of(y[idx::Z], above, w)
+    }
+
+    /// The effective rolling radius of a belt at `zb` below the mass (or
+    /// top point) at `above` over the road height `w`.
+    #[inline(always)]
+    pub(super) fn radius_of(&self, zb: f64, above: f64, w: f64) -> f64 {
         match self.radius {
             Radius::Constant(r) => r,
             Radius::Deflection {
@@ -303,7 +326,7 @@ impl InPlaneModel {
                 f,
             } => {
                 // EffectiveRadius::radius_from, constants folded
-                let rd = self.deflection_with(sidewall0, y, w) * inv_rho_fz0;
+                let rd = self.deflection_of(sidewall0, zb, above, w) * inv_rho_fz0;
                 r_omega - rho_fz0 * (d * (b * rd).atan() + f * rd)
             }
         }

@@ -85,6 +85,21 @@ impl Model {
         a: &mut [f64; MAX_MASSES],
     ) -> CornerForces {
         let inp = self.input(road.w, road.wdot, road.beta);
+        self.corner_accel_at(top, z, v, &inp, a)
+    }
+
+    /// [`Model::corner_accel`] on the road input `inp` already formed (the
+    /// in-plane ring's corner reads it too).
+    #[inline(always)]
+    pub(crate) fn corner_accel_at(
+        &self,
+        top: CornerTop,
+        z: &[f64; MAX_MASSES],
+        v: &[f64; MAX_MASSES],
+        inp: &super::Input,
+        a: &mut [f64; MAX_MASSES],
+    ) -> CornerForces {
+        let inp = *inp;
         let (zt, vt, fx) = if self.fixed {
             (top.z, top.v, top.extra)
         } else {
