@@ -188,8 +188,11 @@ pub struct VehicleSpec {
     /// `.tir` file for every wheel), the envelope of every wheel path
     /// (`scp`, `rwf`, `dec`, or `dec3d` on a grid road; default DEC), the
     /// slope, `speed`, `dt` and `integrator` (`rk4` or `implicit`, the
-    /// trapezoidal rule). `road` stays `raw` (the road is the run's input);
-    /// `load`, `dynamic_contact` and `in_plane` do not apply to a car.
+    /// trapezoidal rule), `in_plane` (the in-plane ring on every wheel,
+    /// [`Vehicle::with_in_plane`]: its slip law, rolling radius and axle
+    /// compliance; `quarter_car` does not apply, the car is its own).
+    /// `road` stays `raw` (the road is the run's input); `load` and
+    /// `dynamic_contact` do not apply to a car.
     pub sim: SimulationSpec,
     /// Lateral position of the car's centre line on a grid road, m (> 0
     /// left of the reference line); must be 0 on a two-track road.
@@ -303,10 +306,11 @@ impl VehicleSpec {
         if s.dynamic_contact {
             field("sim.dynamic_contact", "does not apply to a car")?;
         }
-        if s.in_plane.is_some() {
+        if s.in_plane.is_some_and(|ip| ip.quarter_car) {
             field(
-                "sim.in_plane",
-                "does not apply to a car (the vertical tyre only)",
+                "sim.in_plane.quarter_car",
+                "does not apply to a car: every wheel's chain is its own unsprung mass on \
+                 its suspension below the body",
             )?;
         }
         if !matches!(s.integrator, Integrator::Rk4 | Integrator::Implicit) {
@@ -337,30 +341,87 @@ impl VehicleSpec {
             s.road = RoadKind::Grid { v: 0.0 };
         }
         s.integrator = Integrator::Rk4;
+        // the ring of a car is resolved by `ring_params`
+        s.in_plane = None;
         s
     }
 
-    /// The vehicle (tyre read and mapped) and the notes of reading the tyre.
-    /// The road and run fields (`sim.envelope`, `speed`, ...) are not used.
+    /// The in-plane ring's parameters of every wheel (without its vertical
+    /// chain, which is each corner's): the `.tir` file's mapping
+    /// ([`crate::tir_inplane::in_plane_mapping`]) or the TNO preset's, with
+    /// the options of `sim.in_plane` applied; `None` without `in_plane`.
+    fn ring_params(
+        &self,
+        tir: Option<&std::path::Path>,
+        notes: &mut Vec<String>,
+    ) -> Result<Option<envsim_ringmodel::InPlaneParams>, Error> {
+        let Some(ip) = &self.sim.in_plane else {
+            return Ok(None);
+        };
+        let o = ip.options();
+        let base = match tir {
+            Some(path) => {
+                let file = envsim_formats::read_tir(path)?;
+                let (p, n) =
+                    crate::tir_inplane::in_plane_mapping(&file, o.slip_model.unwrap_or_default())?;
+                notes.extend(n);
+                p
+            }
+            None => envsim_ringmodel::InPlaneParams::tno_205_60_r15(),
+        };
+        Ok(Some(base.with_options(&o)))
+    }
+
+    /// The vehicle at standstill (tyre read and mapped) and the notes of
+    /// reading the tyre. The road and run fields (`sim.envelope`, `dt`, ...)
+    /// are not used; `speed` only with `in_plane` (the ring's free rolling,
+    /// [`Vehicle::with_in_plane`], at that speed: > 0).
     pub fn vehicle(&self) -> Result<(Vehicle, Vec<String>), Error> {
         let tyre_only = VehicleSpec {
             sim: SimulationSpec {
                 tyre: self.sim.tyre.clone(),
-                speed: 1.0,
+                speed: if self.sim.in_plane.is_some() {
+                    self.sim.speed
+                } else {
+                    1.0
+                },
+                in_plane: self.sim.in_plane,
                 ..SimulationSpec::default()
             },
             ..self.clone()
         };
-        Ok(tyre_only.vehicle_and_envelope()?.0)
+        if self.sim.in_plane.is_some() {
+            tyre_only.check()?;
+        }
+        let ((car, notes), _, ring) = tyre_only.vehicle_and_envelope()?;
+        let car = match ring {
+            Some(r) => car.with_in_plane(&r, tyre_only.sim.speed)?,
+            None => car,
+        };
+        Ok((car, notes))
     }
 
-    fn vehicle_and_envelope(&self) -> Result<((Vehicle, Vec<String>), EnvelopeSpec), Error> {
+    /// The car at standstill, the notes, the envelope and the in-plane
+    /// ring's parameters (with `in_plane`).
+    #[allow(clippy::type_complexity)]
+    fn vehicle_and_envelope(
+        &self,
+    ) -> Result<
+        (
+            (Vehicle, Vec<String>),
+            EnvelopeSpec,
+            Option<envsim_ringmodel::InPlaneParams>,
+        ),
+        Error,
+    > {
         let (mut p, tir) = self.params()?;
         let mut sim = self.sim_for_check();
+        let mut ring_notes = Vec::new();
+        let ring = self.ring_params(tir.as_deref(), &mut ring_notes)?;
         if let Some(path) = tir {
             sim.tyre = TyreSource::Tir(path);
         }
-        let (envelope, tyre, notes) = {
+        let (envelope, tyre, mut notes) = {
             let r = sim.resolve()?;
             let env = r.envelope.clone().unwrap_or_default();
             (env, r.tyre, r.notes)
@@ -370,13 +431,19 @@ impl VehicleSpec {
             t.top.kind = envsim_ringmodel::TopKind::Fixed;
             p.tyre = TyreSpec::Table(Box::new(t));
         }
-        Ok(((Vehicle::full(&p)?, notes), envelope))
+        notes.extend(ring_notes);
+        Ok(((Vehicle::full(&p)?, notes), envelope, ring))
     }
 
     /// Checks and resolves the run.
     pub fn resolve(&self) -> Result<CarResolved, Error> {
         self.check()?;
-        let ((vehicle, notes), envelope) = self.vehicle_and_envelope()?;
+        let ((vehicle, notes), envelope, ring) = self.vehicle_and_envelope()?;
+        let vehicle = vehicle.at_speed(self.sim.speed);
+        let vehicle = match ring {
+            Some(r) => vehicle.with_in_plane(&r, self.sim.speed)?,
+            None => vehicle,
+        };
         if envelope.model != ModelKind::Dec3d && envelope.track.is_some() {
             field(
                 "sim.envelope.track",
@@ -384,7 +451,7 @@ impl VehicleSpec {
             )?;
         }
         Ok(CarResolved {
-            vehicle: vehicle.at_speed(self.sim.speed),
+            vehicle,
             envelope,
             slope: self.sim.slope == crate::setup::Slope::Central,
             speed: self.sim.speed,
@@ -451,6 +518,9 @@ impl CarResolved {
     /// `a_<name>` of each named body point (in the order given).
     pub fn column_names(&self) -> Vec<String> {
         let mut n = CarRow::names();
+        if self.vehicle.has_in_plane() {
+            n.extend(CarRow::in_plane_names());
+        }
         for p in &self.vehicle.params().points {
             n.push(format!("z_{}", p.name));
             n.push(format!("a_{}", p.name));

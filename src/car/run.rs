@@ -70,6 +70,9 @@ pub struct CarRow {
     /// (m, m/s²; [`VehicleRow::at_point`]), in the order of the car's
     /// points.
     pub points: Vec<(f64, f64)>,
+    /// Whether the wheels carry the in-plane ring (the row then has
+    /// [`CarRow::in_plane_names`]' columns before the points').
+    pub in_plane: bool,
 }
 
 impl CarRow {
@@ -90,6 +93,17 @@ impl CarRow {
         n
     }
 
+    /// The columns of the in-plane ring, after `w_*`: `fx_*` (the
+    /// horizontal road force `F_X`, N, forward positive), `slip_*` (the
+    /// transient slip `κ'`), `omega_*` (the rim spin, rad/s).
+    pub fn in_plane_names() -> Vec<String> {
+        let mut n = Vec::new();
+        for p in ["fx", "slip", "omega"] {
+            n.extend(WHEELS.iter().map(|w| format!("{p}_{w}")));
+        }
+        n
+    }
+
     /// Appends the values in the order of [`CarResolved::column_names`].
     pub fn write_values(&self, out: &mut Vec<f64>) {
         let r = &self.row;
@@ -100,6 +114,11 @@ impl CarRow {
         out.extend(r.travel);
         out.extend(r.deflection);
         out.extend(self.w);
+        if self.in_plane {
+            out.extend(r.fx);
+            out.extend(r.slip);
+            out.extend(r.omega);
+        }
         for &(z, a) in &self.points {
             out.extend([z, a]);
         }
@@ -429,6 +448,7 @@ impl CarRun {
             row,
             w,
             points,
+            in_plane: self.sim.vehicle().has_in_plane(),
         }))
     }
 }

@@ -13,6 +13,7 @@ use envsim::setup::{SimulationSpec, Slope, TyreSource};
 use envsim::vehicle::{PRESETS, PointParams, VehicleParams};
 
 use crate::args::envelope::ModelArg;
+use crate::args::inplane::InPlaneArgs;
 use crate::args::run::{IntegratorChoice, SlopeChoice};
 use crate::io::{CsvOut, ProfileOptions, ProfileReader};
 
@@ -38,6 +39,8 @@ Examples:
   envsim road iso8608 --class D --tracks 2 --track-width 1.55 --length 100 \\
     --dx 0.02 --seed 1 | envsim vehicle simulate - --preset sedan --speed 20 \\
     --point driver_floor:-0.2:0.37 | envsim comfort - --column a_driver_floor
+  envsim vehicle simulate examples/data/belgian_block.crg --preset sedan \\
+    --speed 10 --in-plane --slip-model mf -o out-car-inplane.csv
 
 Road: a .crg grid (wheels at v +- T/2, each path enveloped with --model
 scp|rwf|dec along it, or dec3d across the tyre width) or a CSV with
@@ -49,13 +52,16 @@ roll accelerations, rad/s^2), a_seat (0 without a seat), fz_fl,fz_fr,fz_rl,
 fz_rr (road forces, N), travel_* (suspension, compression +), deflection_*
 (tyre), w_* (the effective road under each wheel), then z_NAME, a_NAME of
 each named body point (--point, [[points]]): z_body + x*theta + y*phi and
-a_body + x*theta_dd + y*phi_dd, x ahead of and y left of the centre of mass.";
+a_body + x*theta_dd + y*phi_dd, x ahead of and y left of the centre of mass.
+With --in-plane, after w_*: fx_* (horizontal road force F_X, N, forward +),
+slip_* (transient slip kappa'), omega_* (rim spin, rad/s), before the points.";
 
 const MODES_EXAMPLES: &str = "\
 Examples:
   envsim vehicle modes --preset sedan
   envsim vehicle modes --preset suv --seat --json
   envsim vehicle modes --preset sedan --damped
+  envsim vehicle modes --preset sedan --in-plane --speed 20
 
 Without --damped: the undamped modes (eigenvectors of K, M) with the modal
 damping ratio of each. With --damped: the eigenvalues l of the damped state
@@ -164,6 +170,14 @@ pub struct SimulateArgs {
     /// mass; repeatable): adds the columns z_NAME and a_NAME.
     #[arg(long, value_name = "NAME:X:Y", allow_hyphen_values = true)]
     pub point: Vec<String>,
+    /// The in-plane rigid ring on every wheel (belt fore-aft and wind-up,
+    /// free-rolling rim, longitudinal slip; --tir: the file's mapping):
+    /// adds the columns fx_*, slip_*, omega_* (--quarter-car is refused:
+    /// the car is its own).
+    #[arg(long)]
+    pub in_plane: bool,
+    #[command(flatten)]
+    pub in_plane_opts: InPlaneArgs,
     /// Output CSV (default standard output).
     #[arg(short, long, value_name = "OUT")]
     pub output: Option<String>,
@@ -182,6 +196,22 @@ pub struct ModesArgs {
     /// undamped ones with their modal damping.
     #[arg(long)]
     pub damped: bool,
+    /// The in-plane ring on every wheel, free rolling at --speed: the damped
+    /// modes (as --damped) with the belt's in-plane ones (belt fore-aft,
+    /// belt wind-up, rim spin of each axle).
+    #[arg(long)]
+    pub in_plane: bool,
+    /// Forward speed of the in-plane ring's free rolling, m/s.
+    #[arg(
+        long,
+        value_name = "V",
+        default_value_t = 10.0,
+        requires = "in_plane",
+        allow_negative_numbers = true
+    )]
+    pub speed: f64,
+    #[command(flatten)]
+    pub in_plane_opts: InPlaneArgs,
 }
 
 /// Arguments of `envsim vehicle params`.
@@ -209,6 +239,7 @@ fn simulate(args: SimulateArgs) -> Result<()> {
         speed: args.speed,
         dt: args.dt,
         integrator: args.integrator.into(),
+        in_plane: args.in_plane_opts.spec(args.in_plane),
         ..SimulationSpec::default()
     };
     let points = args
@@ -315,8 +346,13 @@ fn point_arg(text: &str) -> Result<PointParams, crate::UsageError> {
 }
 
 fn modes(args: ModesArgs) -> Result<()> {
-    let spec = args.car.spec(SimulationSpec::default());
+    let spec = args.car.spec(SimulationSpec {
+        speed: args.speed,
+        in_plane: args.in_plane_opts.spec(args.in_plane),
+        ..SimulationSpec::default()
+    });
     let (car, notes) = spec.vehicle()?;
+    let damped = args.damped || args.in_plane;
     for n in &notes {
         crate::note(format_args!("{n}"));
     }
@@ -324,7 +360,7 @@ fn modes(args: ModesArgs) -> Result<()> {
     // (JSON key, table heading or "" for JSON only, width, decimals)
     type Col = (&'static str, &'static str, usize, usize);
     type Rows = Vec<(String, Vec<f64>)>;
-    let (what, cols, rows): (&str, &[Col], Rows) = if args.damped {
+    let (what, cols, rows): (&str, &[Col], Rows) = if damped {
         let rows = car
             .damped_modes()?
             .into_iter()
@@ -372,8 +408,12 @@ fn modes(args: ModesArgs) -> Result<()> {
             "rk4_dt_limit_s": limit,
             "modes": list,
         });
-        if args.damped {
+        if damped {
             doc["damped"] = true.into();
+        }
+        if args.in_plane {
+            doc["in_plane"] = true.into();
+            doc["speed"] = args.speed.into();
         }
         writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
         return Ok(());

@@ -59,7 +59,7 @@ impl Vehicle {
     /// decomposition that does not converge is [`Error::Eigen`].
     ///
     /// With the in-plane ring the belt's in-plane modes are listed too
-    /// (`belt fore-aft fl`, `belt wind-up fl`, `rim spin fl`, `slip fl`; see
+    /// (`tyre belt fore-aft front`, `tyre belt wind-up rear`, `tyre rim spin front`; see
     /// [`Vehicle::with_in_plane`]).
     pub fn damped_modes(&self) -> Result<Vec<DampedMode>, Error> {
         if self.has_in_plane() {

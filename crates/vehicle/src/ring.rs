@@ -27,6 +27,11 @@ use crate::damped::DampedMode;
 use crate::model::{MAX_CORNERS, N_DOF, N_LONG_ALL, Vehicle, VehicleState};
 use crate::step::{StepOut, corner_roads};
 
+/// The in-plane groups of a mode's label.
+const GROUPS: [&str; 3] = ["tyre belt fore-aft", "tyre belt wind-up", "tyre rim spin"];
+/// The axles of a mode's label.
+const AXLES: [&str; 2] = ["front", "rear"];
+
 impl Vehicle {
     /// The same vehicle with the in-plane ring on every corner at the
     /// forward speed `speed` (m/s): the ring's parameters `base` (belt
@@ -138,10 +143,12 @@ impl Vehicle {
     /// The damped modes of the car with the in-plane ring (the eigenvalues
     /// of [`Vehicle::long_state_matrix`]), labelled by where the mode's
     /// kinetic energy is: a vertical mode as [`Vehicle::damped_modes`]
-    /// labels it, else `belt fore-aft <wheel>` (the belt's and hub's fore-aft
-    /// motion), `belt wind-up <wheel>` (the belt's spin), `rim spin <wheel>`,
-    /// or `slip <wheel>` (a mode of the contact's slip alone, no kinetic
-    /// energy: the relaxation `−V/σ`-like real eigenvalues).
+    /// labels it, else `tyre belt fore-aft <axle>` (the belt's and hub's fore-aft
+    /// motion), `tyre belt wind-up <axle>` (the belt's spin), `tyre rim spin <axle>`
+    /// (the wheel's spin on the contact's slip stiffness), or `slip <axle>`
+    /// (a mode of the contact's slip alone, no kinetic energy), `<axle>`
+    /// `front` or `rear` (a left and a right wheel's in-plane modes are
+    /// degenerate on a symmetric car).
     pub(crate) fn long_damped_modes(&self) -> Result<Vec<DampedMode>, Error> {
         let a = self.long_state_matrix();
         let n = a.nrows();
@@ -176,7 +183,9 @@ impl Vehicle {
             let vert: f64 = (0..nd)
                 .map(|r| self.dof_mass(dofs[r]) * x[nd + r].norm_sqr())
                 .sum();
-            let mut best = (vert, String::new());
+            // per axle (the left and right wheels' in-plane modes are
+            // degenerate: a wheel's own shape is not determined)
+            let mut groups = [[0.0f64; 3]; 2];
             let mut slip = (0.0, String::new());
             for (r, &j) in ls.iter().enumerate() {
                 let (i, k) = (j / N_LONG, j % N_LONG);
@@ -185,18 +194,24 @@ impl Vehicle {
                 let p = ring.params();
                 let e = x[2 * nd + r].norm_sqr();
                 let (w, group) = match k {
-                    long::VX => (p.belt_mass(), "belt fore-aft"),
-                    long::VH => (p.hub_mass().unwrap_or(0.0), "belt fore-aft"),
-                    long::OB => (p.belt_iyy, "belt wind-up"),
-                    long::OR => (p.rim_iyy, "rim spin"),
+                    long::VX => (p.belt_mass(), 0),
+                    long::VH => (p.hub_mass().unwrap_or(0.0), 0),
+                    long::OB => (p.belt_iyy, 1),
+                    long::OR => (p.rim_iyy, 2),
                     long::U if e > slip.0 => {
-                        slip = (e, format!("slip {}", c.name));
+                        slip = (e, format!("slip {}", AXLES[c.axle]));
                         continue;
                     }
                     _ => continue,
                 };
-                if w * e > best.0 {
-                    best = (w * e, format!("{group} {}", c.name));
+                groups[c.axle][group] += w * e;
+            }
+            let mut best = (vert, String::new());
+            for (axle, g) in groups.iter().enumerate() {
+                for (k, &e) in g.iter().enumerate() {
+                    if e > best.0 {
+                        best = (e, format!("{} {}", GROUPS[k], AXLES[axle]));
+                    }
                 }
             }
             let total = vert + best.0;

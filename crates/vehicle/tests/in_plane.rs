@@ -333,7 +333,12 @@ fn modes_are_the_vertical_car_and_each_corner_ring_block() {
         let size = (m.re * m.re + m.im * m.im).sqrt().max(1.0);
         assert!(best < 1e-4 * size, "{m:?}: {best}");
     }
-    for label in ["belt fore-aft fl", "belt wind-up rr", "bounce"] {
+    for label in [
+        "tyre belt fore-aft front",
+        "tyre belt wind-up rear",
+        "tyre rim spin front",
+        "bounce",
+    ] {
         assert!(
             modes.iter().any(|m| m.label == label),
             "{label}: {:?}",

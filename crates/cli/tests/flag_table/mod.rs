@@ -246,6 +246,21 @@ fn in_plane_rows(f: &Files) -> Vec<(&'static str, Row)> {
     ]
 }
 
+/// The in-plane flags of a car (each paired with `--in-plane`;
+/// `--quarter-car` is refused: the car is its own).
+fn car_in_plane_rows() -> Vec<(&'static str, Row)> {
+    let ip = |v: Option<&str>| row(v).with(&["--in-plane"]);
+    vec![
+        ("in-plane", row(None)),
+        ("slip-model", ip(Some("mf"))),
+        ("rolling-radius", ip(Some("constant"))),
+        ("quarter-car", ip(None)),
+        ("axle-compliance", ip(None)),
+        ("axle-k", ip(Some("2e5"))),
+        ("axle-c", ip(Some("900"))),
+    ]
+}
+
 /// The tyre flags.
 fn tyre_rows(f: &Files) -> Vec<(&'static str, Row)> {
     vec![
@@ -539,6 +554,7 @@ pub fn table(cmd: &str, f: &Files) -> Option<Table> {
                 ("point", row(Some("floor:-0.2:0.37"))),
                 ("output", row(Some("out.csv"))),
             ]);
+            rows.extend(car_in_plane_rows());
             models(&["--preset", "sedan", "--speed", "20"])
         }
         "vehicle modes" => {
@@ -550,7 +566,9 @@ pub fn table(cmd: &str, f: &Files) -> Option<Table> {
                 ("seat", row(None)),
                 ("json", row(None)),
                 ("damped", row(None)),
+                ("speed", row(Some("20")).with(&["--in-plane"])),
             ]);
+            rows.extend(car_in_plane_rows());
             vec![("", s(&["--preset", "sedan"]))]
         }
         "vehicle params" => {
