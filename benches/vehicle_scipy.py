@@ -47,7 +47,8 @@ def envsim_once(exe):
     out = subprocess.run([exe, "time", "sedan", str(STEPS), repr(DT), repr(SPEED)],
                          capture_output=True, text=True, check=True).stdout
     wall = time.perf_counter() - t0
-    return float(re.search(r"seconds=([0-9.e+-]+)", out).group(1)), wall
+    ring = float(re.search(r"in_plane seconds=([0-9.e+-]+)", out).group(1))
+    return float(re.search(r"seconds=([0-9.e+-]+)", out).group(1)), wall, ring
 
 
 def main():
@@ -58,12 +59,13 @@ def main():
     car.road = vn.two_track_road(car, SPEED, 0.003, 0.02)
     y0 = np.zeros(2 * car.n)
     configs = [("RK45", 1e-3, 1e-6), ("RK45", 1e-6, 1e-9), ("DOP853", 1e-10, 1e-12)]
-    loops, walls = [], []
+    loops, walls, rings = [], [], []
     best = {c: (math.inf, 0) for c in configs}
     for _ in range(REPEAT):
-        loop, wall = envsim_once(exe)
+        loop, wall, ring = envsim_once(exe)
         loops.append(loop)
         walls.append(wall)
+        rings.append(ring)
         for c in configs:
             method, rtol, atol = c
             t0 = time.perf_counter()
@@ -96,6 +98,10 @@ def main():
               f"({nfev} rhs calls), scaled to {sim_t:g} s: {scaled:.1f} s -> envsim is "
               f"{scaled / loop:.0f}x (loop), {scaled / wall:.0f}x (process wall)"
               + (f"; error {acc[(method, rtol, atol)]:.1e} of the peaks" if (method, rtol, atol) in acc else "; the reference"))
+    ring = min(rings)
+    print(f"envsim RK4 with the in-plane ring on every wheel (vehicle_run time, same road, same steps), "
+          f"fastest of {REPEAT}: loop {ring:.3f} s ({ring / STEPS * 1e9:.0f} ns/step): "
+          f"{ring / loop:.2f}x the vertical car's cost per step")
     python_side(loop, {c: el * sim_t / T_SCIPY for c, (el, _) in best.items()})
     print(f"load average: {os.getloadavg()}")
 

@@ -549,12 +549,16 @@ def vehicle_simulate(
     track_width: float | None = None,
     seat: bool = False,
     points: dict[str, tuple[float, float]] | None = None,
+    in_plane: bool = False,
+    in_plane_options: dict[str, _Any] | None = None,
 ) -> dict[str, npt.NDArray[np.float64]]:
     """The full car on ``road`` at ``speed`` (m/s): an OpenCRG path (wheels at
     ``v ± T/2``, each path through ``model`` "scp"/"rwf"/"dec" or "dec3d") or
     ``(x, z_left, z_right)`` arrays; the car from ``preset`` or ``params``
     (TOML path or dict); keys t, x, z_body, theta, phi, a_body, theta_dd,
-    phi_dd, a_seat, fz_*, travel_*, deflection_*, w_* (fl, fr, rl, rr), then
+    phi_dd, a_seat, fz_*, travel_*, deflection_*, w_* (fl, fr, rl, rr), with
+    ``in_plane=True`` (the in-plane ring on every wheel; ``in_plane_options``
+    as ``simulate``'s, ``quarter_car`` refused) fx_*, slip_*, omega_*, then
     z_<name>, a_<name> of each of ``points`` ({name: (x, y)}, m ahead of and
     left of the centre of mass)."""
 
@@ -566,10 +570,15 @@ def vehicle_modes(
     track_width: float | None = None,
     seat: bool = False,
     damped: bool = False,
+    in_plane: bool = False,
+    speed: float = 10.0,
+    in_plane_options: dict[str, _Any] | None = None,
 ) -> dict[str, _Any]:
     """Modes of the linearised full car: ``label`` (list of str), ``freq_hz`` and
     ``damping_ratio`` (arrays), lowest first; ``damped=True``: the eigenvalues
-    of the damped state matrix, with ``damped_freq_hz``, ``re``, ``im`` too."""
+    of the damped state matrix, with ``damped_freq_hz``, ``re``, ``im`` too;
+    ``in_plane=True``: the damped modes with the in-plane ring free rolling at
+    ``speed`` (m/s), the belt's in-plane modes labelled too."""
 
 def vehicle_params(preset: str = "sedan") -> dict[str, _Any]:
     """A car preset as a dict with the TOML's structure (``vehicle params``)."""

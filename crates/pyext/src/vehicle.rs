@@ -23,7 +23,10 @@ impl From<CarError> for PyErr {
                 "sim.tyre" => "tir".into(),
                 "sim.envelope.model" | "sim.envelope" => "model".into(),
                 "params" => "params".into(),
-                f => f.strip_prefix("sim.").unwrap_or(f).to_string(),
+                f => match f.strip_prefix("sim.in_plane.") {
+                    Some(key) => format!("in_plane_options[{key:?}]"),
+                    None => f.strip_prefix("sim.").unwrap_or(f).to_string(),
+                },
             }
         };
         match e.0 {
@@ -147,12 +150,16 @@ fn road_arg(road: &Bound<'_, PyAny>) -> PyResult<Road> {
 /// `.tir` tyre for every wheel; `seat=True` adds the default driver seat.
 /// `points={"name": (x, y)}` adds named body points (m ahead of and left of
 /// the centre of mass): the columns `z_<name>`, `a_<name>`.
+/// `in_plane=True`: the in-plane ring on every wheel (`vehicle simulate
+/// --in-plane`), `in_plane_options` as `simulate`'s (`slip_model`,
+/// `rolling_radius`, `axle_compliance`, `axle_k`, `axle_c`; `quarter_car`
+/// is refused): the columns `fx_*`, `slip_*`, `omega_*` after `w_*`.
 /// Returns a dict of float64 arrays with the CLI's `vehicle simulate`
 /// columns (`t, x, z_body, theta, phi, a_body, theta_dd, phi_dd, a_seat,
 /// fz_*, travel_*, deflection_*, w_*`, then each point's); the first row
 /// has the rear axle on the road's start.
 #[pyfunction]
-#[pyo3(signature = (road, *, preset=None, params=None, speed, model="dec", v=0.0, tir=None, integrator="rk4", dt=None, slope="central", track_width=None, seat=false, points=None))]
+#[pyo3(signature = (road, *, preset=None, params=None, speed, model="dec", v=0.0, tir=None, integrator="rk4", dt=None, slope="central", track_width=None, seat=false, points=None, in_plane=false, in_plane_options=None))]
 #[allow(clippy::too_many_arguments)]
 fn vehicle_simulate<'py>(
     py: Python<'py>,
@@ -169,6 +176,8 @@ fn vehicle_simulate<'py>(
     track_width: Option<f64>,
     seat: bool,
     points: Option<&Bound<'py, PyDict>>,
+    in_plane: bool,
+    in_plane_options: Option<Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let mut spec = car_spec(preset, params, tir, track_width, seat)?;
     let model: ModelKind = model.parse().map_err(crate::error::EnvelopeError)?;
@@ -179,6 +188,7 @@ fn vehicle_simulate<'py>(
         speed,
         dt,
         integrator: integrator.parse().map_err(RingError::from)?,
+        in_plane: crate::inplane::spec(in_plane, in_plane_options.as_ref())?,
         ..SimulationSpec::default()
     };
     spec.v = v;
@@ -208,9 +218,13 @@ fn vehicle_simulate<'py>(
 /// undamped mode). `damped=True`: the eigenvalues `λ` of the damped state
 /// matrix (`vehicle modes --damped`), `freq_hz = |λ|/2π`, `damping_ratio =
 /// −Re λ/|λ|`, and `damped_freq_hz = Im λ/2π`, `re`, `im` (one of each
-/// complex pair; both real ones of an overdamped mode).
+/// complex pair; both real ones of an overdamped mode). `in_plane=True`
+/// (`vehicle modes --in-plane`): the damped modes of the car with the
+/// in-plane ring free rolling at `speed` (m/s), the belt's in-plane modes
+/// too; `in_plane_options` as `vehicle_simulate`'s.
 #[pyfunction]
-#[pyo3(signature = (*, preset=None, params=None, tir=None, track_width=None, seat=false, damped=false))]
+#[pyo3(signature = (*, preset=None, params=None, tir=None, track_width=None, seat=false, damped=false, in_plane=false, speed=10.0, in_plane_options=None))]
+#[allow(clippy::too_many_arguments)]
 fn vehicle_modes<'py>(
     py: Python<'py>,
     preset: Option<&str>,
@@ -219,11 +233,16 @@ fn vehicle_modes<'py>(
     track_width: Option<f64>,
     seat: bool,
     damped: bool,
+    in_plane: bool,
+    speed: f64,
+    in_plane_options: Option<Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let s = car_spec(preset, params, tir, track_width, seat)?;
+    let mut s = car_spec(preset, params, tir, track_width, seat)?;
+    s.sim.in_plane = crate::inplane::spec(in_plane, in_plane_options.as_ref())?;
+    s.sim.speed = speed;
     let (car, _) = s.vehicle().map_err(CarError)?;
     let d = PyDict::new(py);
-    if damped {
+    if damped || in_plane {
         let modes = car.damped_modes().map_err(|e| CarError(e.into()))?;
         let col = |f: fn(&envsim::vehicle::DampedMode) -> f64| {
             modes.iter().map(f).collect::<Vec<_>>().into_pyarray(py)

@@ -5,7 +5,7 @@
 //! ```text
 //! vehicle_run run    PARAMS LAYOUT DT T_END SPEED AMP BUMP EVERY [rk4|implicit]  # CSV of the state, stdout
 //! vehicle_run linear PARAMS LAYOUT                                 # M, C, K as CSV, stdout
-//! vehicle_run time   PARAMS STEPS DT SPEED                         # seconds for STEPS RK4 steps: full car, then the quarter car
+//! vehicle_run time   PARAMS STEPS DT SPEED                         # seconds for STEPS RK4 steps: full car, the quarter car, the full car with the in-plane ring
 //! vehicle_run damped PARAMS LAYOUT                                 # damped modes (and the undamped ones) as CSV
 //! vehicle_run stream PARAMS KM DT SPEED                            # full car over KM km of road made on the fly
 //! ```
@@ -28,7 +28,7 @@ use std::f64::consts::PI;
 use std::io::Write;
 use std::time::Instant;
 
-use envsim_ringmodel::{Model, RoadSample, SimOptions, Simulator, TyreParams};
+use envsim_ringmodel::{InPlaneParams, Model, RoadSample, SimOptions, Simulator, TyreParams};
 use envsim_vehicle::{Layout, Vehicle, VehicleParams, VehicleSim};
 
 type Res<T> = Result<T, Box<dyn std::error::Error>>;
@@ -234,6 +234,21 @@ fn time(a: &[String]) -> Res<()> {
         "quarter_car seconds={qsecs:?} ns_per_step={:?} checksum={acc:?} full/quarter={:?}",
         qsecs / steps as f64 * 1e9,
         secs / qsecs
+    );
+    // the same car with the in-plane ring on every wheel, side by side
+    let ring = Vehicle::full(&params(a.get(2).ok_or("missing PARAMS")?)?)?
+        .with_in_plane(&InPlaneParams::tno_205_60_r15(), v)?;
+    let mut rs = VehicleSim::new(ring, dt)?;
+    let t0 = Instant::now();
+    let mut acc = 0.0;
+    for s in &road {
+        acc += rs.push(s)?.fx[0];
+    }
+    let rsecs = t0.elapsed().as_secs_f64();
+    println!(
+        "in_plane seconds={rsecs:?} ns_per_step={:?} checksum={acc:?} in_plane/vertical={:?}",
+        rsecs / steps as f64 * 1e9,
+        rsecs / secs
     );
     Ok(())
 }

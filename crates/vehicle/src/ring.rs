@@ -38,9 +38,9 @@ impl Vehicle {
     /// inertia, `FREQ_LONG`, `FREQ_WINDUP`, slip law, effective radius,
     /// relaxation length, axle compliance) on each corner's own chain, which
     /// replaces [`Corner::model`](crate::Corner::model) (the ring's chain is
-    /// built as [`envsim_ringmodel::InPlaneModel::new`] builds it, without
-    /// the vertical law's speed term of [`Vehicle::at_speed`]). A refusal
-    /// names the wheel ([`Error::Tyre`]).
+    /// built as [`envsim_ringmodel::InPlaneModel::new`] builds it: the
+    /// vertical law at `speed`, as [`Vehicle::at_speed`]). A refusal names
+    /// the wheel ([`Error::Tyre`]).
     pub fn with_in_plane(mut self, base: &InPlaneParams, speed: f64) -> Result<Self, Error> {
         for c in &mut self.corners {
             let mut p = base.clone();

@@ -236,3 +236,27 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+mod speed_tests {
+    use crate::{InPlaneModel, InPlaneParams, Model, VerticalLaw};
+
+    #[test]
+    fn the_ring_chain_has_the_vertical_law_at_the_run_speed() {
+        // SPEC §10: the vertical law's speed term Q_V2 belongs to the tyre
+        // at its speed; the ring's chain is the vertical model at that speed
+        let mut p = InPlaneParams::tno_205_60_r15();
+        p.tyre.vertical = Some(VerticalLaw {
+            q_v2: 0.04,
+            ..VerticalLaw::default()
+        });
+        let ring = InPlaneModel::new(&p, 30.0).unwrap();
+        let want = Model::new(&p.tyre).unwrap().at_speed(30.0);
+        let still = Model::new(&p.tyre).unwrap();
+        assert!(want.static_compression() < still.static_compression());
+        assert_eq!(
+            ring.chain().static_compression().to_bits(),
+            want.static_compression().to_bits()
+        );
+    }
+}

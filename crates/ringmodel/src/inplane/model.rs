@@ -130,7 +130,10 @@ impl InPlaneModel {
                 reason: "must be a finite number >= 0",
             });
         }
-        let chain = Model::new(&params.tyre)?;
+        // the vertical law at the run's speed (SPEC §10: its `Q_V2` term), as
+        // the vertical model's run has it ([`crate::Simulator`])
+        let chain = Model::new(&params.tyre)?.at_speed(speed);
+        chain.check_law()?;
         let (kx, cx) = params.fore_aft();
         let (kt, ct) = params.windup();
         let n = chain.n;
@@ -209,8 +212,7 @@ impl InPlaneModel {
     /// vertical velocity `vz` (m/s) of the next steps: the slip velocity
     /// `V_sx = (V + ẋ_b) cos α + (ż_b + vz) sin α − r_e Ω_b`, the
     /// relaxation `V/σ` and the free radius `R_Ω(V)` follow; the vertical
-    /// chain's contact law keeps the speed it was built at (as
-    /// [`InPlaneModel::new`]). A value that is not finite is refused.
+    /// chain's contact law keeps the speed [`InPlaneModel::new`] built it at. A value that is not finite is refused.
     pub fn set_motion(&mut self, speed: f64, vz: f64) -> Result<(), Error> {
         for (name, value) in [("speed", speed), ("vz", vz)] {
             if !value.is_finite() || (name == "speed" && speed < 0.0) {
