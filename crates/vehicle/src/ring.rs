@@ -332,7 +332,7 @@ impl TrapezoidalLong {
             let mut done = true;
             let mut check = |x: &mut f64, d: f64| {
                 *x -= d;
-                if !(d.abs() <= 1e-12 * x.abs().max(1e-3)) {
+                if d.abs() > 1e-12 * x.abs().max(1e-3) || d.is_nan() {
                     done = false;
                 }
             };

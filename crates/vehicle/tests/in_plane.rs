@@ -1,4 +1,5 @@
 //! Oracle tests of the car with the in-plane ring on every corner.
+#![allow(clippy::needless_range_loop)]
 
 use envsim_ringmodel::{
     CornerRoad, CornerTop, InPlaneModel, InPlaneParams, MAX_MASSES, N_LONG, RoadSample, SimOptions,
