@@ -15,6 +15,10 @@
 //!    [`load_spectrum`].
 //! 4. [`damage`] (Palmgren–Miner on a Basquin [`SnCurve`], three knees, mean
 //!    stress corrections) and [`damage_equivalent_load`].
+//! 5. Chunks that live apart (the blocks of a Dask array): [`chunk_points`]
+//!    per chunk, [`chunk_carry`] from chunk to chunk (a few numbers),
+//!    [`chunk_stack`] per chunk, [`merge_chunks`] once: the single pass's
+//!    cycles bit for bit; [`rainflow_par`] runs the same stages on rayon.
 //!
 //! ## Conventions
 //!
@@ -49,6 +53,8 @@
 #![deny(missing_docs)]
 
 mod astm;
+mod chunked;
+mod classed;
 mod counter;
 mod damage;
 mod kernel;
@@ -57,9 +63,13 @@ mod par;
 mod par_stack;
 mod residue;
 mod signal;
+mod skip;
 mod spectra;
 mod turning;
 
+pub use chunked::{
+    Carry, ChunkPoints, ChunkStack, chunk_carry, chunk_points, chunk_stack, merge_chunks,
+};
 pub use counter::{Counter, CounterState, rainflow};
 pub use damage::{
     DamageModel, DelSum, Knee, MeanCorrection, SnCurve, damage, damage_equivalent_load,
@@ -68,7 +78,7 @@ pub use damage::{
 pub use options::{Classes, Method, Options, ResidueMethod};
 pub use par::rainflow_par;
 pub use residue::Residue;
-pub use signal::{SignalDamage, signal_damage};
+pub use signal::{SignalDamage, signal_damage, signal_damage_checked};
 pub use spectra::{
     LevelCrossings, Matrix, add_range_pair, from_to, level_crossings, load_spectrum, range_mean,
     range_pair,
@@ -197,6 +207,13 @@ pub enum Error {
         start: u64,
         /// End index of the cycle.
         end: u64,
+    },
+    /// A chunk record (`ChunkPoints`, `Carry`, `ChunkStack` from bytes)
+    /// that is damaged or does not fit.
+    #[error("not a rainflow chunk record: {what}")]
+    Record {
+        /// What is wrong.
+        what: &'static str,
     },
     /// Matrices and crossings need classes.
     #[error("{what} needs classes (class_count, class_width, class_offset)")]
