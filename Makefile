@@ -69,6 +69,8 @@ cargo-fuzz:
 bench:
 	$(CARGO) bench --bench envelope --bench ring --bench spectral --bench parallel
 
+# one BLAS thread: OpenBLAS's idle server threads otherwise spin on the second core
+compare: export OPENBLAS_NUM_THREADS := 1
 compare: wheel
 	$(CARGO) build --release --locked -p envsim-cli --bin envsim --example io_floor
 	$(CARGO) build --release --locked -p envsim-envelope --example timing

@@ -283,7 +283,7 @@ pub fn markdown(s: &CarStudy) -> String {
          (examples/data/belgian_block.crg, the wheel paths at ±T/2 of the centre line, {} m analysed after a 1 m \
          lead-in; `dec3d` across each tyre's width) and on ISO B and D two-track roads (`envsim road iso8608 \
          --tracks 2 --track-width` the car's front track, dx = {} m, {} m analysed after the lead-in, {} \
-         realisations per class, seeds below), at {} m/s. Per run: the peak and the r.m.s. of `fz − F_static` of \
+         per class, seeds below), at {} m/s. Per run: the peak and the r.m.s. of `fz − F_static` of \
          each wheel, the front-left knuckle damage from `fz_fl` (the fatigue section's counting, unit elementary \
          curve, k = {} and {}; DEL at {} cycles), the seat's Wk-weighted `a_w`. A run is **valid** when the \
          largest tyre deflection of the four wheels stays below {} m and no wheel is in the air more than \
@@ -293,7 +293,7 @@ pub fn markdown(s: &CarStudy) -> String {
         format_sig(s.belgian_length, 3),
         format_sig(s.dx, 3),
         format_sig(s.iso_length, 3),
-        s.realisations,
+        crate::study::table::counted(s.realisations, "realisation"),
         SPEEDS.map(|v| format_sig(v, 3)).join(", "),
         SLOPES[0],
         SLOPES[1],

@@ -238,10 +238,10 @@ pub fn markdown(rc: &RideComfort) -> String {
     md.push_str(&format!(
         "What the occupant feels, as ISO 2631-1 measures it: the body acceleration `{}` of the vehicle, \
          weighted by Wk (ISO 8041-1, digital realisation within 0.5 % / 1° to fs/10), on ISO B and D roads of \
-         {} m (the lead-in excluded) behind each envelope, {} road seeds per class. Median and 90 % interval \
+         {} m (the lead-in excluded) behind each envelope, {} per class. Median and 90 % interval \
          (5 % to 95 % over the seeds) of the valid runs only (deflection below the rim, at most 5 % of the \
          time in the air); the Annex C band of the median (`ride_comfort.csv`).\n\n",
-        rc.body, rc.length, rc.realisations
+        rc.body, rc.length, crate::study::table::counted(rc.realisations, "road seed")
     ));
     md.push_str("| class | speed (m/s) | model | valid | a_w median (m/s²) | a_w 90 % interval | VDV median (m/s^1.75) | comfort |\n");
     md.push_str("|---|---|---|---|---|---|---|---|\n");

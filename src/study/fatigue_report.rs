@@ -129,7 +129,7 @@ pub fn markdown(f: &Fatigue) -> String {
     let _ = writeln!(
         md,
         "The question the seed paper's forces are for: what does the envelope do to the \
-         fatigue damage of the axle? For every ISO road, {} road realisations each \
+         fatigue damage of the axle? For every ISO road, {} each \
          ({} m analysed per run, seeds listed below), at {} m/s, the \
          axle force `f_axle` of each envelope is rainflow counted (four-point, residue as half \
          cycles) and its Palmgren–Miner damage summed on an elementary S–N curve of slope \
@@ -139,7 +139,7 @@ pub fn markdown(f: &Fatigue) -> String {
          brackets, the 5–95 % interval of the per-realisation ratio to DEC (the same road \
          under both envelopes). A difference **exceeds the spread** when that interval does \
          not contain 1.",
-        f.realisations,
+        crate::study::table::counted(f.realisations, "road realisation"),
         format_sig(f.length, 3),
         SPEEDS.map(|s| format_sig(s, 3)).join(", "),
         format_sig(N_REF, 3)

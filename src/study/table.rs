@@ -144,6 +144,16 @@ impl Table {
     }
 }
 
+/// `n` and a noun, the noun in the plural unless `n` is 1 ("1 road seed",
+/// "8 road seeds"): report text that prints a configured count.
+pub(crate) fn counted(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
 /// `v` rounded to `digits` significant digits, written in the shortest form
 /// that reads back to the rounded value: plain decimals for magnitudes in
 /// `[1e-4, 1e7)`, scientific notation (`1.23457e-6`) otherwise.
@@ -209,5 +219,15 @@ mod tests {
         t.push(vec!["x,y".into(), Cell::Num(2.5)]);
         assert_eq!(t.to_csv().unwrap(), "a,b\n\"x,y\",2.5\n");
         assert_eq!(t.num(0, "b"), Some(2.5));
+    }
+}
+
+#[cfg(test)]
+mod counted_tests {
+    #[test]
+    fn one_is_singular_and_every_other_count_plural() {
+        assert_eq!(super::counted(1, "road seed"), "1 road seed");
+        assert_eq!(super::counted(8, "road seed"), "8 road seeds");
+        assert_eq!(super::counted(0, "realisation"), "0 realisations");
     }
 }
