@@ -79,18 +79,7 @@ impl Vehicle {
         let ac: DMatrix<Complex<f64>> = a.map(|v| Complex::new(v, 0.0));
         let mut out = Vec::new();
         for l in eig.iter().filter(|l| l.im >= 0.0) {
-            let mut shifted = ac.clone();
-            for i in 0..n2 {
-                shifted[(i, i)] -= *l;
-            }
-            let svd = nalgebra::SVD::try_new(shifted, false, true, f64::EPSILON, 100 * n2)
-                .ok_or(Error::Eigen)?;
-            let v_t = svd.v_t.ok_or(Error::Eigen)?;
-            let smallest = (0..svd.singular_values.len())
-                .min_by(|&i, &j| svd.singular_values[i].total_cmp(&svd.singular_values[j]))
-                .ok_or(Error::Eigen)?;
-            // the right singular vector: the conjugate of the row of Vᴴ
-            let x: Vec<Complex<f64>> = (0..n).map(|i| v_t[(smallest, i)].conj()).collect();
+            let x = null_vector(&ac, *l, n)?;
             let big = x.iter().copied().fold(Complex::new(0.0, 0.0), |a, b| {
                 if b.norm() > a.norm() { b } else { a }
             });
@@ -116,4 +105,26 @@ impl Vehicle {
         out.sort_by(|a, b| a.freq_hz.total_cmp(&b.freq_hz));
         Ok(out)
     }
+}
+
+/// The first `keep` entries of the null vector of `ac − λI`: the right
+/// singular vector of its smallest singular value (the conjugate of that row
+/// of Vᴴ), the eigenvector of `ac` for the eigenvalue `λ`.
+pub(crate) fn null_vector(
+    ac: &DMatrix<Complex<f64>>,
+    l: Complex<f64>,
+    keep: usize,
+) -> Result<Vec<Complex<f64>>, Error> {
+    let n = ac.nrows();
+    let mut shifted = ac.clone();
+    for i in 0..n {
+        shifted[(i, i)] -= l;
+    }
+    let svd =
+        nalgebra::SVD::try_new(shifted, false, true, f64::EPSILON, 100 * n).ok_or(Error::Eigen)?;
+    let v_t = svd.v_t.ok_or(Error::Eigen)?;
+    let smallest = (0..svd.singular_values.len())
+        .min_by(|&i, &j| svd.singular_values[i].total_cmp(&svd.singular_values[j]))
+        .ok_or(Error::Eigen)?;
+    Ok((0..keep).map(|i| v_t[(smallest, i)].conj()).collect())
 }

@@ -164,17 +164,7 @@ impl Vehicle {
         let ac: DMatrix<Complex<f64>> = a.map(|v| Complex::new(v, 0.0));
         let mut out = Vec::new();
         for l in eig.iter().filter(|l| l.im >= 0.0) {
-            let mut shifted = ac.clone();
-            for i in 0..n {
-                shifted[(i, i)] -= *l;
-            }
-            let svd = nalgebra::SVD::try_new(shifted, false, true, f64::EPSILON, 100 * n)
-                .ok_or(Error::Eigen)?;
-            let v_t = svd.v_t.ok_or(Error::Eigen)?;
-            let smallest = (0..svd.singular_values.len())
-                .min_by(|&i, &j| svd.singular_values[i].total_cmp(&svd.singular_values[j]))
-                .ok_or(Error::Eigen)?;
-            let x: Vec<Complex<f64>> = (0..n).map(|i| v_t[(smallest, i)].conj()).collect();
+            let x = crate::damped::null_vector(&ac, *l, n)?;
             if x.iter().any(|v| !v.norm().is_finite()) {
                 return Err(Error::Eigen);
             }
