@@ -22,6 +22,7 @@ use csv::ByteRecord;
 use indicatif::ProgressBar;
 use rayon::prelude::*;
 
+use super::fastrows::FastRows;
 use super::lines::{Track, lone_cr_to_lf};
 use super::profile::{Row, RowSpec, check_spacing};
 use super::record::{RecordCtx, Resume};
@@ -151,20 +152,22 @@ struct Serial {
 }
 
 /// One parsed block.
-struct Parsed {
-    xs: Vec<f64>,
-    zs: Vec<f64>,
-    first: Option<Row>,
-    last: Option<Row>,
+pub(crate) struct Parsed {
+    pub xs: Vec<f64>,
+    pub zs: Vec<f64>,
+    pub first: Option<Row>,
+    pub last: Option<Row>,
     /// The error that ended the block.
-    err: Option<anyhow::Error>,
+    pub err: Option<anyhow::Error>,
 }
 
 /// What the parse of a block needs.
-struct Parse<'a> {
-    ctx: &'a RecordCtx,
-    spec: &'a RowSpec,
-    spacing: Option<f64>,
+pub(crate) struct Parse<'a> {
+    pub ctx: &'a RecordCtx,
+    pub spec: &'a RowSpec,
+    pub spacing: Option<f64>,
+    /// The plain lines' reader (`None`: every line through the splitter).
+    pub fast: Option<FastRows>,
 }
 
 impl Parse<'_> {
@@ -172,10 +175,7 @@ impl Parse<'_> {
     /// `\n`), checked as the serial reader checks them; the spacing of the
     /// first row is checked by the caller.
     /// The columns go to `cols` (cleared first: buffers of an earlier block).
-    fn block(&self, bytes: &[u8], line0: u64, cols: (Vec<f64>, Vec<f64>)) -> Parsed {
-        // The serial reader's record splitter (`io::records`): the same
-        // records and lines as the csv reader (a block holds no quote).
-        let mut rdr = Records::new(Track::new(bytes, BLOCK_BUF), self.ctx.delimiter, BLOCK_BUF);
+    pub(crate) fn block(&self, bytes: &[u8], line0: u64, cols: (Vec<f64>, Vec<f64>)) -> Parsed {
         let cap = bytes.len() / 16;
         let (mut xs, mut zs) = cols;
         xs.clear();
@@ -189,6 +189,34 @@ impl Parse<'_> {
             last: None,
             err: None,
         };
+        // The plain lines first (`io::fastrows`), then the rest of the block
+        // (from the first line that is not plain) through the splitter.
+        let (mut start, mut line0) = (0, line0);
+        if let Some(fast) = &self.fast {
+            let t = fast.lines(bytes, None, &mut p.xs, &mut p.zs);
+            if let Some((x, z)) = t.last {
+                let row = |line, x, z| {
+                    let mut v = [0.0; super::profile::MAX_VALUES];
+                    v[0] = z;
+                    Row { line, x, v }
+                };
+                p.first = Some(row(line0, p.xs[0], p.zs[0]));
+                p.last = Some(row(line0 + t.lines - 1, x, z));
+            }
+            start = t.bytes;
+            line0 += t.lines;
+        }
+        if start == bytes.len() {
+            return p;
+        }
+        // The serial reader's record splitter (`io::records`): the same
+        // records and lines as the csv reader (a block holds no quote).
+        let rdr = Records::new(
+            Track::new(&bytes[start..], BLOCK_BUF),
+            self.ctx.delimiter,
+            BLOCK_BUF,
+        );
+        let mut rdr = if start > 0 { rdr.mid_input() } else { rdr };
         let mut rec = ByteRecord::new();
         loop {
             let first = p.last.is_none();
@@ -437,6 +465,7 @@ impl BlockRows {
                 ctx: &self.ctx,
                 spec: &self.spec,
                 spacing: self.spacing,
+                fast: self.spec.fast_rows(&self.ctx, self.spacing),
             };
             let jobs: Vec<_> = blocks
                 .iter()

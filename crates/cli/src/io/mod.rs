@@ -42,6 +42,7 @@
 //! shortest form that reads back to the same `f64` (ryu).
 
 mod blockread;
+mod fastrows;
 mod field;
 #[cfg(test)]
 mod fuzz;

@@ -237,47 +237,56 @@ pub(crate) fn shortest<'a>(z: &'a mut zmij::Buffer, r: &'a mut ryu::Buffer, v: f
 /// shortest form that reads back to the same `f64` (ryu's bytes, see
 /// [`shortest`]), comma-separated, a newline. A value equal (bit for bit)
 /// to the one before it is not formatted again: its text is copied.
-/// `Err(i)` if value `i` is not finite (the row is then incomplete).
+/// `Err(i)` if value `i` is not finite (nothing is then appended).
 #[inline]
 pub fn format_row(line: &mut Vec<u8>, buf: &mut ryu::Buffer, values: &[f64]) -> Result<(), usize> {
-    let mut z = zmij::Buffer::new();
-    // The row is put together here (a number is at most 24 bytes), then
-    // appended at once: the pieces are copied in fixed-size moves.
-    let mut row = [0u8; 4 * 32];
-    let mut at = 0;
-    let mut prev = (u64::MAX, 0, 0);
-    for (i, v) in values.iter().enumerate() {
-        if !v.is_finite() {
-            return Err(i);
-        }
-        if at + 32 > row.len() {
-            line.extend_from_slice(&row[..at]);
-            at = 0;
-            prev.0 = u64::MAX;
-        }
-        let start = at;
-        if v.to_bits() == prev.0 {
-            let (from, to) = (prev.1, prev.2);
-            let mut piece = [0u8; 32];
-            piece.copy_from_slice(&row[from..from + 32]);
-            row[start..start + 32].copy_from_slice(&piece);
-            at += to - from;
-        } else {
-            let text = shortest(&mut z, buf, *v);
-            copy_small(&mut row[at..at + 32], text);
-            at += text.len();
-        }
-        prev = (v.to_bits(), start, at);
-        row[at] = b',';
-        at += 1;
+    let _ = buf;
+    if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+        return Err(i);
     }
-    row[at.saturating_sub(1)] = b'\n';
     if values.is_empty() {
-        at += 1;
+        line.push(b'\n');
+        return Ok(());
     }
-    line.extend_from_slice(&row[..at]);
+    let last = values.len().div_ceil(GROUP) - 1;
+    for (g, group) in values.chunks(GROUP).enumerate() {
+        // The group's numbers are all formatted before the first is copied:
+        // a text copied right after the formatter wrote it is read while its
+        // stores are still on their way to the cache (a store-forwarding
+        // stall of about 20 cycles a number).
+        let mut z: [zmij::Buffer; GROUP] = std::array::from_fn(|_| zmij::Buffer::new());
+        let mut r: [ryu::Buffer; GROUP] = std::array::from_fn(|_| ryu::Buffer::new());
+        let mut texts: [&[u8]; GROUP] = [b""; GROUP];
+        let mut prev = None;
+        for (((t, z), r), v) in texts.iter_mut().zip(&mut z).zip(&mut r).zip(group) {
+            *t = match prev {
+                Some((bits, text)) if bits == v.to_bits() => text,
+                _ => shortest(z, r, *v),
+            };
+            prev = Some((v.to_bits(), *t));
+        }
+        // Into zeroed room at the end of `line` (every piece moved in fixed
+        // sizes, see [`copy_small`]), then cut to the row's length.
+        let start = line.len();
+        line.resize(start + GROUP * 25 + 32, 0);
+        let row = &mut line[start..];
+        let mut at = 0;
+        for t in &texts[..group.len()] {
+            copy_small(&mut row[at..at + 32], t);
+            at += t.len();
+            row[at] = b',';
+            at += 1;
+        }
+        if g == last {
+            row[at - 1] = b'\n';
+        }
+        line.truncate(start + at);
+    }
     Ok(())
 }
+
+/// Numbers of a row formatted before they are copied ([`format_row`]).
+const GROUP: usize = 4;
 
 /// `dst[..src.len()] = src` for `src` of at most 32 bytes, in two
 /// overlapping moves of a fixed size (no call to `memcpy`, whose dispatch

@@ -386,6 +386,20 @@ pub(crate) struct RowSpec {
 }
 
 impl RowSpec {
+    /// Two columns `x,z` (or `z,x`), scaled (the unit tests' tables).
+    #[cfg(test)]
+    pub(crate) fn two_columns(x_first: bool, x_scale: f64, z_scale: f64) -> RowSpec {
+        let (x, z) = if x_first { (0, 1) } else { (1, 0) };
+        RowSpec {
+            x_idx: Some(x),
+            val_idx: vec![Some(z)],
+            names: vec!["z".to_string()],
+            x_name: "x".to_string(),
+            x_scale,
+            z_scale,
+        }
+    }
+
     /// The row of record `rec` at `line`; `x` is used when there is no x
     /// column. Errors name the field and the line.
     pub(crate) fn parse(
@@ -416,6 +430,24 @@ impl RowSpec {
             );
         }
         Ok(Row { line, x, v })
+    }
+
+    /// The reader of plain `x,z` lines for a table of two columns, `x` and
+    /// one value (`io::fastrows`); `None` for any other layout.
+    pub(crate) fn fast_rows(
+        &self,
+        ctx: &RecordCtx,
+        spacing: Option<f64>,
+    ) -> Option<super::fastrows::FastRows> {
+        let x = self.x_idx?;
+        let [Some(z)] = self.val_idx[..] else {
+            return None;
+        };
+        if ctx.width != 2 || !matches!((x, z), (0, 1) | (1, 0)) {
+            return None;
+        }
+        let (xs, zs) = (self.x_scale, self.z_scale);
+        super::fastrows::FastRows::new(x == 0, xs, zs, ctx.delimiter, spacing)
     }
 
     /// The name of the x column.

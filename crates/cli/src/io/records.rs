@@ -34,6 +34,8 @@ pub(crate) struct Records<R> {
     records: u64,
     eof: bool,
     started: bool,
+    /// A UTF-8 byte order mark at the start is skipped (the start of an input).
+    skip_bom: bool,
     delimiter: u8,
     /// For records with quotes: built at the first one (building it costs
     /// as much as splitting a thousand plain records).
@@ -58,12 +60,20 @@ impl<R: Read> Records<R> {
             records: 0,
             eof: false,
             started: false,
+            skip_bom: true,
             delimiter,
             core: None,
             out: vec![0; 256],
             ends: vec![0; 16],
             cap: capacity.max(1),
         }
+    }
+
+    /// The same records from a line within an input (not its start): a byte
+    /// order mark there is part of the first field, as the csv reader reads it.
+    pub(crate) fn mid_input(mut self) -> Records<R> {
+        self.skip_bom = false;
+        self
     }
 
     /// Where the next record's reading starts: the input offset and its line.
@@ -99,7 +109,7 @@ impl<R: Read> Records<R> {
         }
         if !self.started && (self.end >= 3 || self.eof) {
             self.started = true;
-            if self.buf[..self.end].starts_with(b"\xef\xbb\xbf") {
+            if self.skip_bom && self.buf[..self.end].starts_with(b"\xef\xbb\xbf") {
                 self.at = 3;
             }
         }

@@ -320,3 +320,130 @@ fn records_are_the_csv_readers() {
         }
     }
 }
+
+/// A block read with the plain lines' fast path (`io::fastrows`) is the
+/// block read by the general splitter and checks alone: the same columns
+/// (bit for bit), the same first and last rows, the same error, in the same
+/// words, on random blocks that mix plain lines with every kind of line the
+/// fast path must leave to the general reader (comments, blank lines, blanks
+/// around numbers, other field counts, decimal commas, unreadable, non-finite
+/// and overflowing numbers, a byte order mark, a spacing refused, no final
+/// line break), for four delimiters, both column orders and two scalings.
+#[test]
+fn fast_rows_are_the_general_readers() {
+    use blockread::Parse;
+    use record::RecordCtx;
+    let mut seed = 0x51_7cc1_b727_220a_u64;
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    };
+    let mut fmt = ryu::Buffer::new();
+    let (mut fast_lines, mut general_lines) = (0usize, 0usize);
+    for case in 0..6000u64 {
+        let delimiter = [b',', b';', b'\t', b' '][(case % 4) as usize];
+        let d = delimiter as char;
+        let (x_first, x_scale, z_scale) = match case % 3 {
+            0 => (true, 1.0, 1.0),
+            1 => (false, 1.0, 1.0),
+            _ => (true, 0.001, 1e300),
+        };
+        let spacing = if case % 5 == 0 { None } else { Some(0.5) };
+        let mut text = String::new();
+        let mut x = (next() % 100) as f64 * 0.5;
+        for _ in 0..(next() % 40) {
+            let z = ((next() >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.1;
+            let (xs, zs) = (fmt.format(x).to_string(), fmt.format(z).to_string());
+            let (a, b) = if x_first { (&xs, &zs) } else { (&zs, &xs) };
+            let kind = next() % 40;
+            let line = match kind {
+                0 => format!("# a comment{d}1\n"),
+                1 => "\n".to_string(),
+                2 => format!(" {a} {d}\t{b}  \n"),
+                3 => format!("{a}{d}{b}\r\n"),
+                4 => format!("{a}{d}{b}{d}1\n"),
+                5 => format!("{a}\n"),
+                6 => format!("{a}{d}abc\n"),
+                7 => format!("{a}{d}1e\n"),
+                8 => format!("{a}{d}nan\n"),
+                9 => format!("{a}{d}-inf\n"),
+                10 => format!("{a}{d}1e308\n"),
+                11 => format!("{a}{d}1,5\n"),
+                12 => format!("\u{feff}{a}{d}{b}\n"),
+                13 => format!("{a}{d}{b}\x0c\n"),
+                14 => format!("+{a}{d}.5\n"),
+                15 => {
+                    x -= 0.5; // x repeats: not increasing
+                    format!("{a}{d}{b}\n")
+                }
+                16 => {
+                    x += 0.25; // the spacing changes
+                    format!("{a}{d}{b}\n")
+                }
+                17 => format!("{a}{d}{d}{b}\n"),
+                18 => format!("{a}{d}{b} x\n"),
+                _ => format!("{a}{d}{b}\n"),
+            };
+            if kind >= 19 || kind == 3 {
+                fast_lines += 1;
+            } else {
+                general_lines += 1;
+            }
+            text.push_str(&line);
+            x += 0.5;
+        }
+        if case % 11 == 0 {
+            text.pop();
+        }
+        let ctx = RecordCtx {
+            name: "road.csv".to_string(),
+            delimiter,
+            flexible: case % 7 == 0,
+            header: Some(vec!["x".to_string(), "z".to_string()]),
+            width: 2,
+        };
+        let spec = profile::RowSpec::two_columns(x_first, x_scale, z_scale);
+        let fast = spec.fast_rows(&ctx, spacing);
+        assert!(fast.is_some());
+        let read = |fast| {
+            let parse = Parse {
+                ctx: &ctx,
+                spec: &spec,
+                spacing,
+                fast,
+            };
+            let p = parse.block(text.as_bytes(), 17, Default::default());
+            let bits = |v: &[f64]| v.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            let err = p.err.map(|e| format!("{e:#}"));
+            (bits(&p.xs), bits(&p.zs), p.first, p.last, err)
+        };
+        assert_eq!(read(fast), read(None), "{text:?}");
+    }
+    assert!(fast_lines > 50_000 && general_lines > 20_000);
+}
+
+/// The fast path is only taken for two columns and a delimiter that cannot
+/// be part of a number.
+#[test]
+fn fast_rows_only_for_two_columns_and_a_plain_delimiter() {
+    use record::RecordCtx;
+    let ctx = |delimiter, width| RecordCtx {
+        name: "t.csv".to_string(),
+        delimiter,
+        flexible: false,
+        header: None,
+        width,
+    };
+    let spec = profile::RowSpec::two_columns(true, 1.0, 1.0);
+    for d in [b',', b';', b'\t', b' ', b'|', b':'] {
+        assert!(spec.fast_rows(&ctx(d, 2), None).is_some());
+    }
+    for d in [
+        b'.', b'e', b'E', b'+', b'-', b'0', b'9', b'n', b'i', b'"', b'#', 0xff,
+    ] {
+        assert!(spec.fast_rows(&ctx(d, 2), None).is_none(), "{d}");
+    }
+    assert!(spec.fast_rows(&ctx(b',', 3), None).is_none());
+}
