@@ -1,7 +1,8 @@
 //! The I/O floor (`examples/io_floor.rs`, compiled in here) does the CLI's
 //! parsing and formatting work: its `x,z,w` columns are the bytes
 //! `envsim filter --model scp` writes for the same input (SCP's `w` is `z`),
-//! and its `beta` column is `0.0`.
+//! and its `beta` column is `0.0`; with `--zmij` its bytes are those of the
+//! floor with `ryu`.
 
 #[allow(dead_code)]
 #[path = "../examples/io_floor.rs"]
@@ -27,6 +28,13 @@ fn same_as_scp(path: &std::path::Path) {
     let path_s = path.to_str().unwrap();
     let mut floor = Vec::new();
     io_floor::run(path_s, &mut floor).unwrap();
+    // The floor with `zmij` writes the bytes of the floor with `ryu`.
+    let mut fast = Vec::new();
+    io_floor::run_with(path_s, &mut fast, io_floor::Fmt::Zmij).unwrap();
+    assert!(
+        fast == floor,
+        "the zmij floor's bytes differ from the ryu floor's"
+    );
     for threads in ["1", "2"] {
         let out = bin()
             .args([
