@@ -91,19 +91,18 @@ def main() -> int:
         threads = [t for t in args.threads.split(",") if t]
         keys = [(m, t) for m in models for t in threads]
         runs: dict = {k: [] for k in ["floor", "floor_zmij", *keys]}
+        both = []
         for _ in range(args.pairs):
             runs["floor"].append(run([floor, str(road)], out))
             runs["floor_zmij"].append(run([floor, str(road), "--zmij"], out))
             for m, t in keys:
                 runs[(m, t)].append(run([envsim, "filter", str(road), "--model", m, "--threads", t, "-q"], out))
-        # The machine's own two-core ceiling, side by side: two one-thread
-        # runs of the first model started at once, each writing its own file.
-        both = []
-        if "1" in threads and "2" in threads:
-            out2 = Path(d) / "out2.csv"
-            for _ in range(args.pairs):
+            if "1" in threads and "2" in threads:
+                # The machine's own two-core ceiling, in the same round: two
+                # one-thread runs of the first model started at once, each
+                # writing its own file.
                 t0 = time.perf_counter()
-                with open(out, "wb") as s1, open(out2, "wb") as s2:
+                with open(out, "wb") as s1, open(Path(d) / "out2.csv", "wb") as s2:
                     cmd = [envsim, "filter", str(road), "--model", models[0], "--threads", "1", "-q"]
                     ps = [subprocess.Popen(cmd, stdout=s) for s in (s1, s2)]
                     if any(p.wait() != 0 for p in ps):
