@@ -89,6 +89,69 @@ impl Floats<'_> {
     }
 }
 
+impl Floats<'_> {
+    /// Feeds the values to `f` in order, `chunk` (`>= 1`) at a time, `f`
+    /// running with the GIL released and signals (Ctrl-C) checked between
+    /// chunks. A float64 view is copied chunk by chunk into one reused buffer
+    /// with the GIL held (the boundary's one copy, `chunk` values long),
+    /// through a read-only borrow taken again for every chunk and dropped
+    /// before the GIL is released: the array's data pointer and length are
+    /// read afresh each time, so another thread that writes or resizes the
+    /// array between chunks never has its memory read without the GIL (nor
+    /// through a stale pointer), and a resize is refused naming `name`. A
+    /// converted copy is already Rust-owned and is read in place. Stops at
+    /// the first error of `f`.
+    pub(crate) fn for_chunks<E: Send>(
+        self,
+        py: Python<'_>,
+        name: &str,
+        chunk: usize,
+        mut f: impl FnMut(&[f64]) -> Result<(), E> + Send,
+    ) -> PyResult<Result<(), E>> {
+        let n = self.len();
+        let chunk = chunk.clamp(1, n.max(1));
+        // The array itself, its borrow released (rust-numpy keys a borrow by
+        // the data address, which a resize changes).
+        let (array, owned) = match self {
+            Floats::View(a) => (Some((*a).clone()), Vec::new()),
+            Floats::Owned(v) => (None, v),
+        };
+        let mut buf = Vec::with_capacity(if array.is_some() { chunk } else { 0 });
+        for lo in (0..n).step_by(chunk) {
+            let hi = n.min(lo + chunk);
+            let part: &[f64] = match &array {
+                None => &owned[lo..hi],
+                Some(arr) => {
+                    let a = arr.try_readonly()?;
+                    if a.len() != n {
+                        return Err(bad_input(format!(
+                            "{name} was resized by another thread during the call \
+                             ({n} values, then {})",
+                            a.len()
+                        )));
+                    }
+                    buf.clear();
+                    match a.as_slice() {
+                        Ok(s) => buf.extend_from_slice(&s[lo..hi]),
+                        Err(_) => buf.extend(
+                            a.as_array()
+                                .slice(numpy::ndarray::s![lo..hi])
+                                .iter()
+                                .copied(),
+                        ),
+                    }
+                    &buf
+                }
+            };
+            if let Err(e) = py.detach(|| f(part)) {
+                return Ok(Err(e));
+            }
+            py.check_signals()?;
+        }
+        Ok(Ok(()))
+    }
+}
+
 /// The shape of a refused array argument, for its message.
 fn wrong_ndim(name: &str, want: usize, shape: &[usize]) -> PyErr {
     let got = match shape.len() {

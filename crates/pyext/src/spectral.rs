@@ -107,6 +107,11 @@ fn config(
     })
 }
 
+/// Samples per chunk streamed through the GIL boundary by [`welch`] (256 KiB
+/// of float64, at least four segments): small enough to stay in the core's
+/// cache between the copy and the segments' transforms.
+const STREAM_CHUNK: usize = 1 << 15;
+
 type F64Array<'py> = Bound<'py, PyArray1<f64>>;
 
 /// `(f, values)` of a real spectrum (the vectors are moved, not copied).
@@ -149,17 +154,23 @@ fn welch<'py>(
     average: &str,
 ) -> PyResult<(F64Array<'py>, F64Array<'py>)> {
     let cfg = config(nperseg, noverlap, nfft, window, detrend, scaling, average)?;
-    let xs = slice(x, "x")?;
-    let p = crate::array::compute(py, xs.len(), move || {
-        let w = Welch::new(fs, &cfg)?;
-        let p = w.psd(&xs)?;
-        Ok::<_, sp::Error>(if return_onesided {
-            p
-        } else {
-            p.two_sided(w.nfft())
+    let xs = crate::array::floats(x, "x")?;
+    let w = py.detach(|| Welch::new(fs, &cfg)).map_err(SpectralError)?;
+    // `Welch::psd` is this stream fed the whole slice: the same bits.
+    let mut s = w.stream();
+    let chunk = STREAM_CHUNK.max(4 * w.nperseg());
+    xs.for_chunks(py, "x", chunk, |part| s.extend(part))?
+        .map_err(SpectralError)?;
+    let p = py
+        .detach(move || {
+            let p = s.finish()?;
+            Ok::<_, sp::Error>(if return_onesided {
+                p
+            } else {
+                p.two_sided(w.nfft())
+            })
         })
-    })?
-    .map_err(SpectralError)?;
+        .map_err(SpectralError)?;
     Ok(freq_values(py, p))
 }
 

@@ -367,25 +367,15 @@ impl Welch {
         }
     }
 
-    /// Welch power spectral density of `x` (see the conventions above).
+    /// Welch power spectral density of `x` (see the conventions above): the
+    /// [`WelchStream`] fed `x` in one block, so a stream in any chunking
+    /// gives the same bits.
     ///
     /// Errors: a non-finite sample, fewer than `nperseg` samples.
     pub fn psd(&self, x: &[f64]) -> Result<Spectrum, Error> {
-        let nseg = self.check(x, "x")?;
-        if self.average == Average::Median {
-            let s = self.psd_median(x, nseg);
-            crate::check_output("psd", &s.values)?;
-            return Ok(s);
-        }
-        let mut ws = self.workspace();
-        let mut acc = vec![0.0; self.n_freqs()];
-        let step = self.step();
-        for s in 0..nseg {
-            let seg = &x[s * step..s * step + self.nperseg];
-            self.transform(seg, &mut ws.input, &mut ws.x, &mut ws.scratch);
-            accumulate_power(&mut acc, &ws.x);
-        }
-        self.finish_psd(acc, nseg)
+        let mut s = self.stream();
+        s.extend(x)?;
+        s.finish()
     }
 
     /// The PSD from the summed `|X|²` of `nseg` segments, checked finite

@@ -1,6 +1,7 @@
 //! Welch, CSD, coherence, FRF and periodogram against a brute-force reference
 //! (direct DFT of every segment, written from the textbook definition), plus
-//! invariants: Parseval, the sine amplitude, streaming == slice.
+//! invariants: Parseval, the sine amplitude (streaming == slice, in any
+//! blocks, is `welch::stream`'s unit test against the direct loop).
 
 use std::f64::consts::PI;
 
@@ -409,37 +410,6 @@ fn stream_rejects_non_finite_and_short_input() {
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
-
-    /// Streaming Welch gives bit-identical results to the slice version, in any
-    /// chunking, and keeps at most one segment of samples.
-    #[test]
-    fn stream_equals_slice(
-        n in 16usize..600,
-        nperseg in 1usize..64,
-        ov in 0.0f64..1.0,
-        seed in 0u64..1000,
-        chunk in 1usize..50,
-        wi in 0usize..4,
-        di in 0usize..3,
-    ) {
-        prop_assume!(nperseg <= n);
-        let noverlap = ((nperseg as f64 * ov) as usize).min(nperseg - 1);
-        let cfg = WelchConfig {
-            nperseg,
-            noverlap: Some(noverlap),
-            window: [Window::Hann, Window::Hamming, Window::Blackman, Window::Boxcar][wi].clone(),
-            detrend: [Detrend::None, Detrend::Constant, Detrend::Linear][di],
-            ..Default::default()
-        };
-        let x = signal(n, seed);
-        let w = Welch::new(3.0, &cfg).unwrap();
-        let mut s = w.stream();
-        for c in x.chunks(chunk) {
-            s.extend(c).unwrap();
-        }
-        prop_assert_eq!(s.segments(), w.n_segments(n));
-        prop_assert_eq!(s.finish().unwrap(), w.psd(&x).unwrap());
-    }
 
     /// The PSD is non-negative, invariant under a constant offset (constant
     /// detrend), and scales with the square of the amplitude.

@@ -62,23 +62,6 @@ impl Welch {
         }
     }
 
-    /// PSD by the median of the segments (see the module docs).
-    pub(super) fn psd_median(&self, x: &[f64], nseg: usize) -> Spectrum {
-        let mut ws = self.workspace();
-        let step = self.step();
-        let segments: Vec<Vec<f64>> = (0..nseg)
-            .map(|s| {
-                let seg = &x[s * step..s * step + self.nperseg];
-                self.transform(seg, &mut ws.input, &mut ws.x, &mut ws.scratch);
-                ws.x[..self.n_freqs()]
-                    .iter()
-                    .map(|c| c.norm_sqr())
-                    .collect()
-            })
-            .collect();
-        self.finish_median(&segments)
-    }
-
     /// CSD by the medians of the real and imaginary parts of the segments'
     /// `conj(X) Y`.
     pub(super) fn csd_median(&self, x: &[f64], y: &[f64]) -> Result<CrossSpectrum, Error> {
