@@ -6,6 +6,7 @@ the same errors, and a concurrent writer never changes the result silently."""
 
 from __future__ import annotations
 
+import signal
 import subprocess
 import sys
 import textwrap
@@ -210,3 +211,41 @@ def test_resizing_the_input_during_the_call_is_refused_not_a_crash() -> None:
     # A crash (SIGSEGV, abort) gives a negative return code.
     assert r.returncode == 0, (r.returncode, r.stderr[-2000:])
     assert "refused" in r.stdout, r.stdout
+
+
+CTRL_C = textwrap.dedent(
+    r"""
+    import time
+    import numpy as np
+    import envsim
+    x = np.random.default_rng(1).standard_normal(10**6)
+    print("start", flush=True)
+    t0 = time.monotonic()
+    try:
+        # About 10^6 transforms of 4096 points (one per sample): far longer
+        # than the test's 30 s if it is not interrupted.
+        envsim.welch(x, nperseg=4096, noverlap=4095)
+        print("done", flush=True)
+    except KeyboardInterrupt:
+        print(f"interrupted {time.monotonic() - t0:.3f}", flush=True)
+    """
+)
+
+
+def test_ctrl_c_interrupts_a_long_streamed_call() -> None:
+    # Signals are checked between chunks, and a chunk holds at most 16
+    # segment starts: heavy overlap does not make Ctrl-C wait.
+    p = subprocess.Popen([sys.executable, "-c", CTRL_C], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert p.stdout is not None
+    assert p.stdout.readline().strip() == "start"
+    time.sleep(1.0)
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    try:
+        out, err = p.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        raise AssertionError("the call was not interrupted within 30 s") from None
+    assert p.returncode == 0, err
+    assert out.startswith("interrupted"), (out, err)
+    print(f"Ctrl-C to KeyboardInterrupt: {time.monotonic() - sent:.3f} s (process exit included)")

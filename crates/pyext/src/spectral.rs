@@ -108,9 +108,14 @@ fn config(
 }
 
 /// Samples per chunk streamed through the GIL boundary by [`welch`] (256 KiB
-/// of float64, at least four segments): small enough to stay in the core's
-/// cache between the copy and the segments' transforms.
+/// of float64: small enough to stay in the core's cache between the copy and
+/// the segments' transforms). At most [`STREAM_SEGMENTS`] segment starts per
+/// chunk, so that heavy overlap (many transforms per sample) still checks
+/// for Ctrl-C every few milliseconds.
 const STREAM_CHUNK: usize = 1 << 15;
+
+/// Segment starts per chunk at most (see [`STREAM_CHUNK`]).
+const STREAM_SEGMENTS: usize = 16;
 
 type F64Array<'py> = Bound<'py, PyArray1<f64>>;
 
@@ -158,19 +163,24 @@ fn welch<'py>(
     let w = py.detach(|| Welch::new(fs, &cfg)).map_err(SpectralError)?;
     // `Welch::psd` is this stream fed the whole slice: the same bits.
     let mut s = w.stream();
-    let chunk = STREAM_CHUNK.max(4 * w.nperseg());
+    let chunk = STREAM_CHUNK.min(STREAM_SEGMENTS * w.step());
     xs.for_chunks(py, "x", chunk, |part| s.extend(part))?
         .map_err(SpectralError)?;
-    let p = py
-        .detach(move || {
-            let p = s.finish()?;
-            Ok::<_, sp::Error>(if return_onesided {
-                p
-            } else {
-                p.two_sided(w.nfft())
-            })
+    // The median sorts every bin's segments: a long call, interruptible.
+    let work = if cfg.average == Average::Median {
+        s.segments() * w.n_freqs()
+    } else {
+        0
+    };
+    let p = crate::array::compute(py, work, move || {
+        let p = s.finish()?;
+        Ok::<_, sp::Error>(if return_onesided {
+            p
+        } else {
+            p.two_sided(w.nfft())
         })
-        .map_err(SpectralError)?;
+    })?
+    .map_err(SpectralError)?;
     Ok(freq_values(py, p))
 }
 
