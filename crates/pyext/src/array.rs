@@ -16,6 +16,9 @@
 //!   free memory under it.
 //!   The copy costs well under 1 ns per sample (a memcpy), against the tens of
 //!   ns per sample of the filters (measured in `docs/reliability.md`).
+//!   A binding that streams ([`Floats::for_chunks`], `welch`) copies one chunk
+//!   at a time, with the GIL held, into a reused buffer: a chunk already copied
+//!   cannot change, later ones are read as they are when their turn comes.
 //! * A long computation runs on a worker thread while the calling thread waits
 //!   with the GIL released and checks for signals every 50 ms ([`compute`]):
 //!   Ctrl-C raises `KeyboardInterrupt` within about 0.1 s (the worker's result
