@@ -8,23 +8,9 @@ use envsim_ringmodel::{
 use envsim_vehicle::{Error, Vehicle, VehicleParams, VehicleSim, corner_dof};
 use nalgebra::DMatrix;
 
-const DX: f64 = 0.001;
-const SPEED: f64 = 10.0;
-const DT: f64 = DX / SPEED;
+mod common;
 
-/// A 20 mm cosine bump 0.5 m long starting at `x0`.
-fn bump(x: f64, x0: f64) -> f64 {
-    let l = 0.5;
-    if x < x0 || x > x0 + l {
-        0.0
-    } else {
-        0.01 * (1.0 - (2.0 * std::f64::consts::PI * (x - x0) / l).cos())
-    }
-}
-
-fn sample(w: f64) -> RoadSample {
-    RoadSample { w, beta: 0.0 }
-}
+use common::{DT, DX, SPEED, axle_bumps, bump, sample};
 
 fn ring() -> InPlaneParams {
     InPlaneParams::tno_205_60_r15()
@@ -72,34 +58,25 @@ fn corner_with_the_body_held_is_the_in_plane_fixed_axle_run_bit_for_bit() {
             let wdot = (w - prev) / h;
             let wm = 0.5 * (prev + w);
             let (z0, u0, l0) = (z, u, l);
+            // One stage's state: the start plus `c h` times the slopes.
+            let stage =
+                |c: f64, us: &[f64; MAX_MASSES], a: &[f64; MAX_MASSES], d: &[f64; N_LONG]| {
+                    let (mut zt, mut ut, mut lt) = (z0, u0, l0);
+                    for j in 0..n {
+                        zt[j] = z0[j] + c * h * us[j];
+                        ut[j] = u0[j] + c * h * a[j];
+                    }
+                    for j in 0..N_LONG {
+                        lt[j] = l0[j] + c * h * d[j];
+                    }
+                    (zt, ut, lt)
+                };
             let (a1, d1, _) = acc(&z0, &u0, &l0, prev, wdot);
-            let (mut zt, mut ut, mut lt) = (z0, u0, l0);
-            for j in 0..n {
-                zt[j] = z0[j] + 0.5 * h * u0[j];
-                ut[j] = u0[j] + 0.5 * h * a1[j];
-            }
-            for j in 0..N_LONG {
-                lt[j] = l0[j] + 0.5 * h * d1[j];
-            }
-            let u2 = ut;
+            let (zt, u2, lt) = stage(0.5, &u0, &a1, &d1);
             let (a2, d2, _) = acc(&zt, &u2, &lt, wm, wdot);
-            for j in 0..n {
-                zt[j] = z0[j] + 0.5 * h * u2[j];
-                ut[j] = u0[j] + 0.5 * h * a2[j];
-            }
-            for j in 0..N_LONG {
-                lt[j] = l0[j] + 0.5 * h * d2[j];
-            }
-            let u3 = ut;
+            let (zt, u3, lt) = stage(0.5, &u2, &a2, &d2);
             let (a3, d3, _) = acc(&zt, &u3, &lt, wm, wdot);
-            for j in 0..n {
-                zt[j] = z0[j] + h * u3[j];
-                ut[j] = u0[j] + h * a3[j];
-            }
-            for j in 0..N_LONG {
-                lt[j] = l0[j] + h * d3[j];
-            }
-            let u4 = ut;
+            let (zt, u4, lt) = stage(1.0, &u3, &a3, &d3);
             let (a4, d4, _) = acc(&zt, &u4, &lt, w, wdot);
             for j in 0..n {
                 z[j] = z0[j] + h / 6.0 * (u0[j] + 2.0 * u2[j] + 2.0 * u3[j] + u4[j]);
@@ -127,12 +104,7 @@ fn full_car_with_identical_tracks_is_the_half_car_bit_for_bit() {
     let delay = ((p.body.a + p.body.b) / DX).round() as usize;
     let mut peak = 0.0f64;
     for i in 0..6000 {
-        let wf = bump(i as f64 * DX, 0.5);
-        let wr = if i >= delay {
-            bump((i - delay) as f64 * DX, 0.5)
-        } else {
-            0.0
-        };
+        let (wf, wr) = axle_bumps(i, delay);
         let rf = sf
             .push(&[sample(wf), sample(wf), sample(wr), sample(wr)])
             .unwrap();

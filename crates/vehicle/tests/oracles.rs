@@ -1,8 +1,7 @@
 //! Oracle tests of the vehicle models: each against an independent result.
 
 use envsim_ringmodel::{
-    CornerRoad, CornerTop, MAX_MASSES, Model, RoadSample, SimOptions, Simulator, TopKind,
-    TyreParams,
+    CornerRoad, CornerTop, MAX_MASSES, Model, SimOptions, Simulator, TopKind, TyreParams,
 };
 use envsim_vehicle::{
     Error, SEAT, SeatParams, TyreSpec, Vehicle, VehicleParams, VehicleSim, VehicleState, corner_dof,
@@ -11,23 +10,7 @@ use nalgebra::DMatrix;
 
 mod common;
 
-const DX: f64 = 0.001;
-const SPEED: f64 = 10.0;
-const DT: f64 = DX / SPEED;
-
-/// A 20 mm cosine bump 0.5 m long starting at `x0`.
-fn bump(x: f64, x0: f64) -> f64 {
-    let l = 0.5;
-    if x < x0 || x > x0 + l {
-        0.0
-    } else {
-        0.01 * (1.0 - (2.0 * std::f64::consts::PI * (x - x0) / l).cos())
-    }
-}
-
-fn sample(w: f64) -> RoadSample {
-    RoadSample { w, beta: 0.0 }
-}
+use common::{DT, DX, SPEED, axle_bumps, bump, sample};
 
 #[test]
 fn full_car_with_identical_tracks_is_the_half_car_bit_for_bit() {
@@ -40,13 +23,7 @@ fn full_car_with_identical_tracks_is_the_half_car_bit_for_bit() {
     let delay = (l / DX).round() as usize;
     let mut moved = 0.0f64;
     for i in 0..6000 {
-        let x = i as f64 * DX;
-        let wf = bump(x, 0.5);
-        let wr = if i >= delay {
-            bump((i - delay) as f64 * DX, 0.5)
-        } else {
-            0.0
-        };
+        let (wf, wr) = axle_bumps(i, delay);
         let rf = sf
             .push(&[sample(wf), sample(wf), sample(wr), sample(wr)])
             .unwrap();

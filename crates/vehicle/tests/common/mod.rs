@@ -1,7 +1,7 @@
 //! Set-ups shared by the vehicle's test files.
 #![allow(dead_code)]
 
-use envsim_ringmodel::{Model, TyreParams};
+use envsim_ringmodel::{Model, RoadSample, TyreParams};
 use envsim_vehicle::{TyreSpec, VehicleParams};
 
 /// The half car whose pitch inertia decouples its axles (`I/2 = (m/2) a b`,
@@ -32,4 +32,38 @@ pub fn quarter_model(qc: &TyreParams, mass: f64) -> Model {
     let mut q = qc.clone();
     q.masses[0].mass = mass;
     Model::new(&q).unwrap()
+}
+
+/// The road's sample spacing of the bump tests (m).
+pub const DX: f64 = 0.001;
+/// Their speed (m/s).
+pub const SPEED: f64 = 10.0;
+/// Their time step: one sample per step (s).
+pub const DT: f64 = DX / SPEED;
+
+/// A 20 mm cosine bump 0.5 m long starting at `x0`.
+pub fn bump(x: f64, x0: f64) -> f64 {
+    let l = 0.5;
+    if x < x0 || x > x0 + l {
+        0.0
+    } else {
+        0.01 * (1.0 - (2.0 * std::f64::consts::PI * (x - x0) / l).cos())
+    }
+}
+
+/// An effective road sample of height `w` and no slope.
+pub fn sample(w: f64) -> RoadSample {
+    RoadSample { w, beta: 0.0 }
+}
+
+/// Row `i` of [`bump`] at 0.5 m under the front axle and `delay` rows
+/// later under the rear one: the heights `(front, rear)`.
+pub fn axle_bumps(i: usize, delay: usize) -> (f64, f64) {
+    let wf = bump(i as f64 * DX, 0.5);
+    let wr = if i >= delay {
+        bump((i - delay) as f64 * DX, 0.5)
+    } else {
+        0.0
+    };
+    (wf, wr)
 }
