@@ -210,13 +210,16 @@ impl Parse<'_> {
             return p;
         }
         // The serial reader's record splitter (`io::records`): the same
-        // records and lines as the csv reader (a block holds no quote).
-        let rdr = Records::new(
+        // records and lines as the csv reader (a block holds no quote). A
+        // block starts within the file (the serial reader read its first
+        // rows), so a byte order mark there is a field's, as the csv reader
+        // reads it.
+        let mut rdr = Records::new(
             Track::new(&bytes[start..], BLOCK_BUF),
             self.ctx.delimiter,
             BLOCK_BUF,
-        );
-        let mut rdr = if start > 0 { rdr.mid_input() } else { rdr };
+        )
+        .mid_input();
         let mut rec = ByteRecord::new();
         loop {
             let first = p.last.is_none();

@@ -1,8 +1,10 @@
-//! The plain lines of a block read without the record splitter: a line that
-//! is two numbers and a delimiter (`x,z\n`, spaces or tabs around a number,
-//! `\r\n` or `\n` at its end) is parsed straight from the block's bytes with
-//! `fast_float2::parse_partial`; the first line that is anything else (a
-//! comment, a blank line, a third field, a quote, a number it cannot read,
+//! The plain lines of a block read without the record splitter: a line of
+//! the table's field count whose `x` and height fields are numbers (`x,z\n`,
+//! spaces or tabs around a number, `\r\n` or `\n` at its end; the other
+//! fields skipped, as the general reader skips them) is parsed straight from
+//! the block's bytes with `fast_float2::parse_partial`; the first line that
+//! is anything else (a comment, a blank line, another field count, a quote,
+//! a number it cannot read,
 //! a non-finite value, a spacing the checks refuse) ends this path, and the
 //! general reader (`blockread::Parse::block`: the record splitter, the
 //! serial reader's checks and messages) takes the block from that line on.
@@ -15,11 +17,14 @@
 //! checks this on random texts (valid lines mixed with every kind of line it
 //! must leave to the general reader).
 
-/// How a block's plain lines are read: two columns, in which order, scaled.
+/// How a block's plain lines are read: which of how many fields, scaled.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct FastRows {
-    /// `x` is the first of the two fields (else the second).
-    pub x_first: bool,
+    /// Fields per line.
+    pub width: usize,
+    /// The field of `x` and the field of the height.
+    pub x_idx: usize,
+    pub z_idx: usize,
     pub x_scale: f64,
     pub z_scale: f64,
     pub delimiter: u8,
@@ -42,8 +47,9 @@ impl FastRows {
     /// The fast path for a delimiter that cannot be part of a number
     /// (`fast_float2` reads digits, `.`, `e`, signs, `inf`, `nan`): `None`
     /// for any other.
+    /// (`None` also for fields out of the width or the same field twice.)
     pub(crate) fn new(
-        x_first: bool,
+        (width, x_idx, z_idx): (usize, usize, usize),
         x_scale: f64,
         z_scale: f64,
         delimiter: u8,
@@ -51,9 +57,13 @@ impl FastRows {
     ) -> Option<FastRows> {
         let ok = !delimiter.is_ascii_alphanumeric()
             && !matches!(delimiter, b'.' | b'+' | b'-' | b'\n' | b'\r' | b'"' | b'#')
-            && delimiter.is_ascii();
+            && delimiter.is_ascii()
+            && x_idx != z_idx
+            && x_idx.max(z_idx) < width;
         ok.then_some(FastRows {
-            x_first,
+            width,
+            x_idx,
+            z_idx,
             x_scale,
             z_scale,
             delimiter,
@@ -85,19 +95,38 @@ impl FastRows {
     /// One plain line at `at`: its `(x, z)` scaled and the start of the
     /// next line.
     #[inline(always)]
-    fn line(&self, b: &[u8], at: usize) -> Option<(f64, f64, usize)> {
-        let (a, at) = self.number(b, at)?;
-        if b.get(at) != Some(&self.delimiter) {
+    fn line(&self, b: &[u8], mut at: usize) -> Option<(f64, f64, usize)> {
+        // (a `#` first makes the line a comment, whatever its field is)
+        if b.get(at) == Some(&b'#') {
             return None;
         }
-        let (c, mut at) = self.number(b, at + 1)?;
+        let (mut x, mut z) = (0.0, 0.0);
+        for f in 0..self.width {
+            if f == self.x_idx || f == self.z_idx {
+                let (v, next) = self.number(b, at)?;
+                if f == self.x_idx {
+                    x = v;
+                } else {
+                    z = v;
+                }
+                at = next;
+            } else {
+                // A field not read: up to the next delimiter or line end.
+                at += memchr::memchr2(self.delimiter, b'\n', &b[at..])?;
+            }
+            if f + 1 < self.width {
+                if b.get(at) != Some(&self.delimiter) {
+                    return None;
+                }
+                at += 1;
+            }
+        }
         if b.get(at) == Some(&b'\r') {
             at += 1;
         }
         if b.get(at) != Some(&b'\n') {
             return None;
         }
-        let (x, z) = if self.x_first { (a, c) } else { (c, a) };
         let (x, z) = (x * self.x_scale, z * self.z_scale);
         (x.is_finite() && z.is_finite()).then_some((x, z, at + 1))
     }

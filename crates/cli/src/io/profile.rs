@@ -386,10 +386,10 @@ pub(crate) struct RowSpec {
 }
 
 impl RowSpec {
-    /// Two columns `x,z` (or `z,x`), scaled (the unit tests' tables).
+    /// `x` in field `x`, the height in field `z`, scaled (the unit tests'
+    /// tables).
     #[cfg(test)]
-    pub(crate) fn two_columns(x_first: bool, x_scale: f64, z_scale: f64) -> RowSpec {
-        let (x, z) = if x_first { (0, 1) } else { (1, 0) };
+    pub(crate) fn columns(x: usize, z: usize, x_scale: f64, z_scale: f64) -> RowSpec {
         RowSpec {
             x_idx: Some(x),
             val_idx: vec![Some(z)],
@@ -432,8 +432,8 @@ impl RowSpec {
         Ok(Row { line, x, v })
     }
 
-    /// The reader of plain `x,z` lines for a table of two columns, `x` and
-    /// one value (`io::fastrows`); `None` for any other layout.
+    /// The reader of plain lines for a table with an `x` column and one
+    /// value (`io::fastrows`); `None` for any other layout.
     pub(crate) fn fast_rows(
         &self,
         ctx: &RecordCtx,
@@ -443,11 +443,8 @@ impl RowSpec {
         let [Some(z)] = self.val_idx[..] else {
             return None;
         };
-        if ctx.width != 2 || !matches!((x, z), (0, 1) | (1, 0)) {
-            return None;
-        }
         let (xs, zs) = (self.x_scale, self.z_scale);
-        super::fastrows::FastRows::new(x == 0, xs, zs, ctx.delimiter, spacing)
+        super::fastrows::FastRows::new((ctx.width, x, z), xs, zs, ctx.delimiter, spacing)
     }
 
     /// The name of the x column.

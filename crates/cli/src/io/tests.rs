@@ -328,7 +328,9 @@ fn records_are_the_csv_readers() {
 /// fast path must leave to the general reader (comments, blank lines, blanks
 /// around numbers, other field counts, decimal commas, unreadable, non-finite
 /// and overflowing numbers, a byte order mark, a spacing refused, no final
-/// line break), for four delimiters, both column orders and two scalings.
+/// line break), for four delimiters, tables of two to four fields with `x`
+/// and the height in any two of them (the others text, numbers or empty),
+/// and two scalings.
 #[test]
 fn fast_rows_are_the_general_readers() {
     use blockread::Parse;
@@ -342,13 +344,17 @@ fn fast_rows_are_the_general_readers() {
     };
     let mut fmt = ryu::Buffer::new();
     let (mut fast_lines, mut general_lines) = (0usize, 0usize);
-    for case in 0..6000u64 {
+    let fillers = ["abc", "", "1.5", " 7 ", "#x", "1e999", "nan", "\u{feff}2"];
+    for case in 0..8000u64 {
         let delimiter = [b',', b';', b'\t', b' '][(case % 4) as usize];
         let d = delimiter as char;
-        let (x_first, x_scale, z_scale) = match case % 3 {
-            0 => (true, 1.0, 1.0),
-            1 => (false, 1.0, 1.0),
-            _ => (true, 0.001, 1e300),
+        let width = 2 + (next() % 3) as usize;
+        let x_idx = (next() % width as u64) as usize;
+        let z_idx = (x_idx + 1 + (next() % (width as u64 - 1)) as usize) % width;
+        let (x_scale, z_scale) = if case % 3 == 2 {
+            (0.001, 1e300)
+        } else {
+            (1.0, 1.0)
         };
         let spacing = if case % 5 == 0 { None } else { Some(0.5) };
         let mut text = String::new();
@@ -356,42 +362,54 @@ fn fast_rows_are_the_general_readers() {
         for _ in 0..(next() % 40) {
             let z = ((next() >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.1;
             let (xs, zs) = (fmt.format(x).to_string(), fmt.format(z).to_string());
-            let (a, b) = if x_first { (&xs, &zs) } else { (&zs, &xs) };
+            let mut f: Vec<String> = (0..width)
+                .map(|i| match i {
+                    i if i == x_idx => xs.clone(),
+                    i if i == z_idx => zs.clone(),
+                    _ => fillers[(next() % fillers.len() as u64) as usize]
+                        .replace(d, "")
+                        .to_string(),
+                })
+                .collect();
             let kind = next() % 40;
-            let line = match kind {
-                0 => format!("# a comment{d}1\n"),
-                1 => "\n".to_string(),
-                2 => format!(" {a} {d}\t{b}  \n"),
-                3 => format!("{a}{d}{b}\r\n"),
-                4 => format!("{a}{d}{b}{d}1\n"),
-                5 => format!("{a}\n"),
-                6 => format!("{a}{d}abc\n"),
-                7 => format!("{a}{d}1e\n"),
-                8 => format!("{a}{d}nan\n"),
-                9 => format!("{a}{d}-inf\n"),
-                10 => format!("{a}{d}1e308\n"),
-                11 => format!("{a}{d}1,5\n"),
-                12 => format!("\u{feff}{a}{d}{b}\n"),
-                13 => format!("{a}{d}{b}\x0c\n"),
-                14 => format!("+{a}{d}.5\n"),
-                15 => {
-                    x -= 0.5; // x repeats: not increasing
-                    format!("{a}{d}{b}\n")
+            match kind {
+                0 => f = vec![format!("# a comment{d}1")],
+                1 => f = vec![String::new()],
+                2 => {
+                    f[x_idx] = format!(" {xs} ");
+                    f[z_idx] = format!("\t{zs}  ");
                 }
-                16 => {
-                    x += 0.25; // the spacing changes
-                    format!("{a}{d}{b}\n")
+                4 => f.push("1".to_string()),
+                5 => {
+                    f.pop();
                 }
-                17 => format!("{a}{d}{d}{b}\n"),
-                18 => format!("{a}{d}{b} x\n"),
-                _ => format!("{a}{d}{b}\n"),
-            };
-            if kind >= 19 || kind == 3 {
+                6 => f[z_idx] = "abc".to_string(),
+                7 => f[z_idx] = "1e".to_string(),
+                8 => f[z_idx] = "nan".to_string(),
+                9 => f[x_idx] = "-inf".to_string(),
+                10 => f[z_idx] = "1e308".to_string(),
+                11 => f[z_idx] = "1,5".to_string(),
+                12 => f[0] = format!("\u{feff}{}", f[0]),
+                13 => f[z_idx] = format!("{zs}\x0c"),
+                14 => {
+                    f[x_idx] = format!("+{xs}");
+                    f[z_idx] = ".5".to_string();
+                }
+                15 => x -= 0.5,  // x repeats: not increasing
+                16 => x += 0.25, // the spacing changes
+                17 => f[z_idx] = String::new(),
+                18 => f[z_idx] = format!("{zs} x"),
+                19 => f[0] = format!("#{}", f[0]),
+                _ => {}
+            }
+            let end = if kind == 3 { "\r\n" } else { "\n" };
+            if kind >= 20 || kind == 3 {
                 fast_lines += 1;
             } else {
                 general_lines += 1;
             }
-            text.push_str(&line);
+            text.push_str(&f.join(&d.to_string()));
+            text.push_str(end);
             x += 0.5;
         }
         if case % 11 == 0 {
@@ -401,10 +419,10 @@ fn fast_rows_are_the_general_readers() {
             name: "road.csv".to_string(),
             delimiter,
             flexible: case % 7 == 0,
-            header: Some(vec!["x".to_string(), "z".to_string()]),
-            width: 2,
+            header: Some((0..width).map(|i| format!("c{i}")).collect()),
+            width,
         };
-        let spec = profile::RowSpec::two_columns(x_first, x_scale, z_scale);
+        let spec = profile::RowSpec::columns(x_idx, z_idx, x_scale, z_scale);
         let fast = spec.fast_rows(&ctx, spacing);
         assert!(fast.is_some());
         let read = |fast| {
@@ -419,15 +437,15 @@ fn fast_rows_are_the_general_readers() {
             let err = p.err.map(|e| format!("{e:#}"));
             (bits(&p.xs), bits(&p.zs), p.first, p.last, err)
         };
-        assert_eq!(read(fast), read(None), "{text:?}");
+        assert_eq!(read(fast), read(None), "{text:?} x {x_idx} z {z_idx}");
     }
     assert!(fast_lines > 50_000 && general_lines > 20_000);
 }
 
-/// The fast path is only taken for two columns and a delimiter that cannot
-/// be part of a number.
+/// The fast path is only taken for a delimiter that cannot be part of a
+/// number, and two distinct fields within the table's width.
 #[test]
-fn fast_rows_only_for_two_columns_and_a_plain_delimiter() {
+fn fast_rows_only_for_two_fields_and_a_plain_delimiter() {
     use record::RecordCtx;
     let ctx = |delimiter, width| RecordCtx {
         name: "t.csv".to_string(),
@@ -436,14 +454,50 @@ fn fast_rows_only_for_two_columns_and_a_plain_delimiter() {
         header: None,
         width,
     };
-    let spec = profile::RowSpec::two_columns(true, 1.0, 1.0);
+    let spec = profile::RowSpec::columns(0, 1, 1.0, 1.0);
     for d in [b',', b';', b'\t', b' ', b'|', b':'] {
         assert!(spec.fast_rows(&ctx(d, 2), None).is_some());
+        assert!(spec.fast_rows(&ctx(d, 5), None).is_some());
     }
     for d in [
         b'.', b'e', b'E', b'+', b'-', b'0', b'9', b'n', b'i', b'"', b'#', 0xff,
     ] {
         assert!(spec.fast_rows(&ctx(d, 2), None).is_none(), "{d}");
     }
-    assert!(spec.fast_rows(&ctx(b',', 3), None).is_none());
+    assert!(spec.fast_rows(&ctx(b',', 1), None).is_none());
+    let far = profile::RowSpec::columns(0, 3, 1.0, 1.0);
+    assert!(far.fast_rows(&ctx(b',', 3), None).is_none());
+}
+
+/// A block starts within a file (its first rows were read by the serial
+/// reader), so a byte order mark at a block's start is part of the first
+/// field, as the csv reader reads it there: not skipped (`\u{feff}0.5` is
+/// not a number, `\u{feff}#` does not start a comment), whether the fast
+/// path or the splitter reads the block.
+#[test]
+fn a_byte_order_mark_at_a_blocks_start_is_a_fields() {
+    use blockread::Parse;
+    use record::RecordCtx;
+    let ctx = RecordCtx {
+        name: "road.csv".to_string(),
+        delimiter: b',',
+        flexible: false,
+        header: Some(vec!["x".to_string(), "z".to_string()]),
+        width: 2,
+    };
+    let spec = profile::RowSpec::columns(0, 1, 1.0, 1.0);
+    for fast in [spec.fast_rows(&ctx, None), None] {
+        let parse = Parse {
+            ctx: &ctx,
+            spec: &spec,
+            spacing: None,
+            fast,
+        };
+        let p = parse.block("\u{feff}0.5,2\n1,3\n".as_bytes(), 9, Default::default());
+        let err = format!("{:#}", p.err.expect("an error"));
+        assert!(err.starts_with("road.csv:9: x: cannot read"), "{err}");
+        let p = parse.block("\u{feff}# c\n1,3\n".as_bytes(), 9, Default::default());
+        let err = format!("{:#}", p.err.expect("an error"));
+        assert!(err.starts_with("road.csv:9: missing field"), "{err}");
+    }
 }
