@@ -136,7 +136,8 @@ pub struct Welch {
     noverlap: usize,
     nfft: usize,
     detrend: Detrend,
-    window: Vec<f64>,
+    /// Shared: a clone (a stream, a thread) does not copy `nperseg` values.
+    window: Arc<[f64]>,
     scale: f64,
     average: Average,
     fft: Arc<dyn RealToComplex<f64>>,
@@ -230,7 +231,7 @@ impl Welch {
             noverlap,
             nfft,
             detrend: config.detrend,
-            window,
+            window: window.into(),
             scale,
             average: config.average,
             fft,
@@ -319,7 +320,7 @@ impl Welch {
     ) {
         let n = self.nperseg;
         debug_assert_eq!(seg.len(), n);
-        let w = &self.window;
+        let w: &[f64] = &self.window;
         match self.detrend {
             Detrend::None => {
                 for ((o, &s), &wi) in input.iter_mut().zip(seg).zip(w) {

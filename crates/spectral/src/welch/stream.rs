@@ -21,7 +21,7 @@ impl Welch {
             ws: self.workspace(),
             acc: vec![0.0; self.n_freqs()],
             segments: Vec::new(),
-            buf: Vec::with_capacity(2 * self.nperseg),
+            buf: Vec::new(),
             nseg: 0,
             count: 0,
             welch: self.clone(),
