@@ -16,7 +16,7 @@
 //!   free memory under it.
 //!   The copy costs well under 1 ns per sample (a memcpy), against the tens of
 //!   ns per sample of the filters (measured in `docs/reliability.md`).
-//!   A binding that streams ([`Floats::for_chunks`], `welch`) copies one chunk
+//!   A binding that streams ([`Chunked::for_each`], `welch`) copies one chunk
 //!   at a time, with the GIL held, into a reused buffer: a chunk already copied
 //!   cannot change, later ones are read as they are when their turn comes.
 //! * A long computation runs on a worker thread while the calling thread waits
@@ -92,38 +92,62 @@ impl Floats<'_> {
     }
 }
 
-impl Floats<'_> {
+impl<'py> Floats<'py> {
+    /// The values to be read chunk by chunk ([`Chunked::for_each`]), the
+    /// array's borrow released: rust-numpy keys a borrow by the data
+    /// address, so a borrow held while the GIL is released (and another
+    /// thread resizes the array) could not be released afterwards.
+    pub(crate) fn chunked(self) -> Chunked<'py> {
+        match self {
+            Floats::View(a) => Chunked {
+                n: a.len(),
+                array: Some((*a).clone()),
+                owned: Vec::new(),
+            },
+            Floats::Owned(v) => Chunked {
+                n: v.len(),
+                array: None,
+                owned: v,
+            },
+        }
+    }
+}
+
+/// A 1-D float64 argument read a chunk at a time (see [`Floats::chunked`]).
+pub(crate) struct Chunked<'py> {
+    n: usize,
+    /// A float64 array, not borrowed between chunks.
+    array: Option<Bound<'py, PyArray1<f64>>>,
+    /// Or the converted copy.
+    owned: Vec<f64>,
+}
+
+impl Chunked<'_> {
     /// Feeds the values to `f` in order, `chunk` (`>= 1`) at a time, `f`
     /// running with the GIL released and signals (Ctrl-C) checked between
-    /// chunks. A float64 view is copied chunk by chunk into one reused buffer
-    /// with the GIL held (the boundary's one copy, `chunk` values long),
-    /// through a read-only borrow taken again for every chunk and dropped
-    /// before the GIL is released: the array's data pointer and length are
-    /// read afresh each time, so another thread that writes or resizes the
-    /// array between chunks never has its memory read without the GIL (nor
-    /// through a stale pointer), and a resize is refused naming `name`. A
-    /// converted copy is already Rust-owned and is read in place. Stops at
-    /// the first error of `f`.
-    pub(crate) fn for_chunks<E: Send>(
-        self,
+    /// chunks. A float64 array is copied chunk by chunk into one reused
+    /// buffer with the GIL held (the boundary's one copy, `chunk` values
+    /// long), through a read-only borrow taken again for every chunk and
+    /// dropped before the GIL is released: the array's data pointer and
+    /// length are read afresh each time, so another thread that writes or
+    /// resizes the array between chunks never has its memory read without
+    /// the GIL (nor through a stale pointer), and a resize is refused naming
+    /// `name`. A converted copy is already Rust-owned and is read in place.
+    /// Stops at the first error of `f`.
+    pub(crate) fn for_each<E: Send>(
+        &self,
         py: Python<'_>,
         name: &str,
         chunk: usize,
         mut f: impl FnMut(&[f64]) -> Result<(), E> + Send,
     ) -> PyResult<Result<(), E>> {
-        let n = self.len();
+        let n = self.n;
         let chunk = chunk.clamp(1, n.max(1));
-        // The array itself, its borrow released (rust-numpy keys a borrow by
-        // the data address, which a resize changes).
-        let (array, owned) = match self {
-            Floats::View(a) => (Some((*a).clone()), Vec::new()),
-            Floats::Owned(v) => (None, v),
-        };
-        let mut buf = Vec::with_capacity(if array.is_some() { chunk } else { 0 });
+        let mut buf = Vec::with_capacity(if self.array.is_some() { chunk } else { 0 });
         for lo in (0..n).step_by(chunk) {
             let hi = n.min(lo + chunk);
-            let part: &[f64] = match &array {
-                None => &owned[lo..hi],
+            let part: &[f64] = match &self.array {
+                None => &self.owned[lo..hi],
                 Some(arr) => {
                     let a = arr.try_readonly()?;
                     if a.len() != n {

@@ -159,12 +159,13 @@ fn welch<'py>(
     average: &str,
 ) -> PyResult<(F64Array<'py>, F64Array<'py>)> {
     let cfg = config(nperseg, noverlap, nfft, window, detrend, scaling, average)?;
-    let xs = crate::array::floats(x, "x")?;
+    // Converted (or its borrow released) before the GIL is released.
+    let xs = crate::array::floats(x, "x")?.chunked();
     let w = py.detach(|| Welch::new(fs, &cfg)).map_err(SpectralError)?;
     // `Welch::psd` is this stream fed the whole slice: the same bits.
     let mut s = w.stream();
     let chunk = STREAM_CHUNK.min(STREAM_SEGMENTS * w.step());
-    xs.for_chunks(py, "x", chunk, |part| s.extend(part))?
+    xs.for_each(py, "x", chunk, |part| s.extend(part))?
         .map_err(SpectralError)?;
     // The median sorts every bin's segments: a long call, interruptible.
     let work = if cfg.average == Average::Median {
