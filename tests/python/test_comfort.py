@@ -183,3 +183,41 @@ def test_bad_input_raises_envsim_error() -> None:
         envsim.comfort(np.zeros(100), 256.0)
     with pytest.raises(ValueError):
         envsim.weight(np.zeros(10), 256.0, axis=3)
+
+
+COMFORT_RESIZE = r"""
+import threading
+import numpy as np
+import envsim
+rng = np.random.default_rng(12)
+outcomes = {"same": 0, "refused": 0}
+for _ in range(6):
+    x = rng.standard_normal(2_000_000)
+    want = envsim.comfort(x.copy(), 1000.0)
+    go = threading.Event()
+    def shrink(x=x, go=go):
+        go.wait()
+        x.resize(0, refcheck=False)  # frees the buffer the call streams from
+    t = threading.Thread(target=shrink)
+    t.start()
+    go.set()
+    try:
+        got = envsim.comfort(x, 1000.0)
+    except envsim.EnvsimError:
+        outcomes["refused"] += 1
+    else:
+        assert got == want, (got, want)
+        outcomes["same"] += 1
+    t.join()
+print(outcomes)
+"""
+
+
+def test_resizing_the_input_during_comfort_is_refused_not_a_crash() -> None:
+    # comfort streams x in steps with the GIL released between them: a resize
+    # from another thread must be seen (refused), never read through.
+    import sys
+
+    r = subprocess.run([sys.executable, "-c", COMFORT_RESIZE], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, (r.returncode, r.stderr[-2000:])
+    assert "refused" in r.stdout, r.stdout

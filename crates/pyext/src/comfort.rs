@@ -134,23 +134,20 @@ fn comfort<'py>(
     tau: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let w = parse(weighting)?;
-    let x = floats(x, "x")?;
-    let x = x.as_slice();
+    // Its numpy borrow released before the GIL is (see `Floats::chunked`).
+    let x = floats(x, "x")?.chunked();
     let mut c = cf::Comfort::new(w, fs, tau).map_err(err)?;
     // The stream in steps: each copied (GIL held) into a buffer that stays in
     // cache, then weighted with the GIL released; signals are checked between
     // steps. No copy of the whole array (its page faults cost as much as the
-    // weighting), and another thread writing the array cannot reach a step.
-    let mut buf = vec![0.0; STEP.min(x.len())];
-    for part in x.chunks(STEP) {
-        let buf = &mut buf[..part.len()];
-        buf.copy_from_slice(part);
-        let (c, buf) = (&mut c, &*buf);
-        py.detach(|| std::panic::catch_unwind(AssertUnwindSafe(|| c.push(buf))))
-            .map_err(|_| bad_input("internal error: the computation failed"))?
-            .map_err(err)?;
-        py.check_signals()?;
-    }
+    // weighting); another thread writing the array cannot reach a step, and
+    // one resizing it between steps is refused (`Chunked::for_each`).
+    x.for_each(py, "x", STEP, |part| {
+        match std::panic::catch_unwind(AssertUnwindSafe(|| c.push(part))) {
+            Ok(r) => r.map_err(err),
+            Err(_) => Err(bad_input("internal error: the computation failed")),
+        }
+    })??;
     let r = c.finish().map_err(err)?;
     let d = PyDict::new(py);
     for (k, v) in r.fields() {
