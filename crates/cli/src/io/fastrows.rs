@@ -1,13 +1,13 @@
 //! The plain lines of a block read without the record splitter: a line of
 //! the table's field count whose `x` and height fields are numbers (`x,z\n`,
 //! spaces or tabs around a number, `\r\n` or `\n` at its end; the other
-//! fields skipped, as the general reader skips them) is parsed straight from
-//! the block's bytes with `fast_float2::parse_partial`; the first line that
-//! is anything else (a comment, a blank line, another field count, a quote,
-//! a number it cannot read,
-//! a non-finite value, a spacing the checks refuse) ends this path, and the
-//! general reader (`blockread::Parse::block`: the record splitter, the
-//! serial reader's checks and messages) takes the block from that line on.
+//! fields skipped, as the general reader leaves them unread) is parsed
+//! straight from the block's bytes with `fast_float2::parse_partial`; the
+//! first line that is anything else (a comment, a blank line, another field
+//! count, a quote, a number it cannot read, a non-finite value, a spacing the
+//! checks refuse) ends this path, and the general reader
+//! (`blockread::Parse::block`: the record splitter, the serial reader's
+//! checks and messages) takes the block from that line on.
 //!
 //! What it accepts it reads as the general reader does: a field the general
 //! reader trims to exactly the bytes `parse_partial` consumed, and
@@ -22,11 +22,15 @@
 pub(crate) struct FastRows {
     /// Fields per line.
     pub width: usize,
-    /// The field of `x` and the field of the height.
+    /// The field of `x`.
     pub x_idx: usize,
+    /// The field of the height.
     pub z_idx: usize,
+    /// `x` is multiplied by this (`--x-scale`).
     pub x_scale: f64,
+    /// The height is multiplied by this (`--z-scale`).
     pub z_scale: f64,
+    /// The field delimiter.
     pub delimiter: u8,
     /// The first spacing of the file (the one every row is checked against).
     pub spacing: Option<f64>,
@@ -44,10 +48,11 @@ pub(crate) struct Taken {
 }
 
 impl FastRows {
-    /// The fast path for a delimiter that cannot be part of a number
-    /// (`fast_float2` reads digits, `.`, `e`, signs, `inf`, `nan`): `None`
-    /// for any other.
-    /// (`None` also for fields out of the width or the same field twice.)
+    /// The fast path for `x` in field `x_idx` and the height in field
+    /// `z_idx` of `width`, and a delimiter that cannot be part of a number
+    /// (`fast_float2` reads digits, `.`, `e`, signs, `inf`, `nan`); `None`
+    /// for any other delimiter, a field out of the width or the same field
+    /// twice.
     pub(crate) fn new(
         (width, x_idx, z_idx): (usize, usize, usize),
         x_scale: f64,
