@@ -6,7 +6,6 @@ params dicts, Ctrl-C interrupts a long call, and arrays are copied before the
 GIL is released."""
 
 import pathlib
-import signal
 import subprocess
 import sys
 import textwrap
@@ -17,6 +16,7 @@ import numpy as np
 import pytest
 
 import envsim
+from interrupt import ctrl_c_latency
 
 HOSTILE_DRIVER = textwrap.dedent(
     r"""
@@ -249,22 +249,7 @@ CTRL_C = textwrap.dedent(
 
 
 def test_ctrl_c_interrupts_a_long_call() -> None:
-    p = subprocess.Popen(
-        [sys.executable, "-c", CTRL_C], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
-    )
-    assert p.stdout is not None
-    assert p.stdout.readline().strip() == "start"
-    time.sleep(1.0)
-    sent = time.monotonic()
-    p.send_signal(signal.SIGINT)
-    try:
-        out, err = p.communicate(timeout=30)
-    except subprocess.TimeoutExpired:
-        p.kill()
-        raise AssertionError("the call was not interrupted within 30 s") from None
-    latency = time.monotonic() - sent
-    assert p.returncode == 0, err
-    assert out.startswith("interrupted"), (out, err)
+    latency = ctrl_c_latency(CTRL_C)
     print(f"Ctrl-C to KeyboardInterrupt: {latency:.3f} s (process exit included)")
 
 

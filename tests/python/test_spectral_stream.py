@@ -6,7 +6,6 @@ the same errors, and a concurrent writer never changes the result silently."""
 
 from __future__ import annotations
 
-import signal
 import subprocess
 import sys
 import textwrap
@@ -19,6 +18,7 @@ import pytest
 import scipy.signal as ss
 
 import envsim
+from interrupt import ctrl_c_latency
 from envsim import _envsim
 from test_envelope import envsim_bin
 
@@ -235,17 +235,5 @@ CTRL_C = textwrap.dedent(
 def test_ctrl_c_interrupts_a_long_streamed_call() -> None:
     # Signals are checked between chunks, and a chunk holds at most 16
     # segment starts: heavy overlap does not make Ctrl-C wait.
-    p = subprocess.Popen([sys.executable, "-c", CTRL_C], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    assert p.stdout is not None
-    assert p.stdout.readline().strip() == "start"
-    time.sleep(1.0)
-    sent = time.monotonic()
-    p.send_signal(signal.SIGINT)
-    try:
-        out, err = p.communicate(timeout=30)
-    except subprocess.TimeoutExpired:
-        p.kill()
-        raise AssertionError("the call was not interrupted within 30 s") from None
-    assert p.returncode == 0, err
-    assert out.startswith("interrupted"), (out, err)
-    print(f"Ctrl-C to KeyboardInterrupt: {time.monotonic() - sent:.3f} s (process exit included)")
+    latency = ctrl_c_latency(CTRL_C)
+    print(f"Ctrl-C to KeyboardInterrupt: {latency:.3f} s (process exit included)")
