@@ -8,24 +8,19 @@ use common::{data, ok, outcome as run};
 use envsim::car::{CarSource, VehicleSpec};
 use envsim::setup::{InPlaneSpec, SimulationSpec};
 
+/// `envsim vehicle simulate ROAD --preset sedan --speed 20` and `extra`.
+fn sedan<'a>(road: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut a = vec![
+        "vehicle", "simulate", road, "--preset", "sedan", "--speed", "20",
+    ];
+    a.extend_from_slice(extra);
+    a
+}
+
 #[test]
 fn the_csv_is_the_library_run_with_the_in_plane_columns() {
     let road = data("road.csv");
-    let out = ok(
-        &[
-            "vehicle",
-            "simulate",
-            &road,
-            "--preset",
-            "sedan",
-            "--speed",
-            "20",
-            "--in-plane",
-            "--slip-model",
-            "mf",
-        ],
-        None,
-    );
+    let out = ok(&sedan(&road, &["--in-plane", "--slip-model", "mf"]), None);
     let lines: Vec<&str> = out.lines().collect();
     let head: Vec<&str> = lines[0].split(',').collect();
     for w in ["fl", "fr", "rl", "rr"] {
@@ -81,36 +76,10 @@ fn the_csv_is_the_library_run_with_the_in_plane_columns() {
 #[test]
 fn quarter_car_is_refused_and_a_nan_road_names_file_and_line() {
     let road = data("road.csv");
-    let (code, _, err) = run(
-        &[
-            "vehicle",
-            "simulate",
-            &road,
-            "--preset",
-            "sedan",
-            "--speed",
-            "20",
-            "--in-plane",
-            "--quarter-car",
-        ],
-        None,
-    );
+    let (code, _, err) = run(&sedan(&road, &["--in-plane", "--quarter-car"]), None);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--quarter-car"), "{err}");
-    let (code, _, err) = run(
-        &[
-            "vehicle",
-            "simulate",
-            &road,
-            "--preset",
-            "sedan",
-            "--speed",
-            "20",
-            "--slip-model",
-            "mf",
-        ],
-        None,
-    );
+    let (code, _, err) = run(&sedan(&road, &["--slip-model", "mf"]), None);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--in-plane"), "{err}");
     let mut csv = String::from("x,z_left,z_right\n");
@@ -120,19 +89,7 @@ fn quarter_car_is_refused_and_a_nan_road_names_file_and_line() {
     }
     let path = common::tmp("nan-inplane.csv", &csv);
     let path = path.to_str().unwrap();
-    let (code, _, err) = run(
-        &[
-            "vehicle",
-            "simulate",
-            path,
-            "--preset",
-            "sedan",
-            "--speed",
-            "20",
-            "--in-plane",
-        ],
-        None,
-    );
+    let (code, _, err) = run(&sedan(path, &["--in-plane"]), None);
     assert_eq!(code, 1, "{err}");
     assert!(
         err.contains("nan-inplane.csv:402") && err.contains("z_right"),

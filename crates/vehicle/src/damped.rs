@@ -25,6 +25,21 @@ pub struct DampedMode {
     pub im: f64,
 }
 
+impl DampedMode {
+    /// The mode of eigenvalue `l`, labelled `label`.
+    pub(crate) fn of(label: String, l: Complex<f64>) -> DampedMode {
+        let w = l.norm();
+        DampedMode {
+            label,
+            freq_hz: w / (2.0 * std::f64::consts::PI),
+            damped_freq_hz: l.im / (2.0 * std::f64::consts::PI),
+            damping_ratio: if w > 0.0 { -l.re / w } else { 0.0 },
+            re: l.re,
+            im: l.im,
+        }
+    }
+}
+
 impl Vehicle {
     /// The state matrix `A` of `ẋ = A x`, `x = [q; q̇]` over
     /// [`Vehicle::active_dofs`], from [`Vehicle::linear_system`]:
@@ -92,15 +107,7 @@ impl Vehicle {
                 .enumerate()
                 .map(|(r, v)| m[(r, r)] * (v / big).norm_sqr())
                 .collect();
-            let w = l.norm();
-            out.push(DampedMode {
-                label: self.label_energy(&dofs, &energy, &phi),
-                freq_hz: w / (2.0 * std::f64::consts::PI),
-                damped_freq_hz: l.im / (2.0 * std::f64::consts::PI),
-                damping_ratio: if w > 0.0 { -l.re / w } else { 0.0 },
-                re: l.re,
-                im: l.im,
-            });
+            out.push(DampedMode::of(self.label_energy(&dofs, &energy, &phi), *l));
         }
         out.sort_by(|a, b| a.freq_hz.total_cmp(&b.freq_hz));
         Ok(out)

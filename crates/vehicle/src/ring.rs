@@ -229,15 +229,7 @@ impl Vehicle {
                     self.label_energy(&dofs, &energy, &phi)
                 }
             };
-            let w = l.norm();
-            out.push(DampedMode {
-                label,
-                freq_hz: w / (2.0 * std::f64::consts::PI),
-                damped_freq_hz: l.im / (2.0 * std::f64::consts::PI),
-                damping_ratio: if w > 0.0 { -l.re / w } else { 0.0 },
-                re: l.re,
-                im: l.im,
-            });
+            out.push(DampedMode::of(label, *l));
         }
         out.sort_by(|a, b| a.freq_hz.total_cmp(&b.freq_hz));
         Ok(out)
